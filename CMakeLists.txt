@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(rigtwin VERSION 0.1.0 DESCRIPTION "Digital twin and DAQ for a three-axis powder-vibration rig" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(RIGTWIN_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(RIGTWIN_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+option(RIGTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RIGTWIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+set(RIGTWIN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+option(RIGTWIN_FUZZ "Build libFuzzer harnesses (clang only)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RigtwinWarnings)
+
+# Dependencies: all from Debian 12 packages (see README "Dependencies" for why each).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)          # Asio is header-only
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+if(RIGTWIN_SANITIZE)
+  add_compile_options(-fsanitize=${RIGTWIN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${RIGTWIN_SANITIZE})
+endif()
+if(RIGTWIN_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# Libraries, one per top-level folder; dependencies run one way:
+#   model  <-  sim, daq, db  <-  app
+add_subdirectory(model)
+add_subdirectory(sim)
+add_subdirectory(daq)
+add_subdirectory(db)
+add_subdirectory(app)
+
+if(RIGTWIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(RIGTWIN_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,9 @@
+# The `rigtwin` command: wires daq -> db, db -> sim, and writes reports. Left at build/rigtwin.
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_executable(rigtwin ${APP_SOURCES})
+target_link_libraries(rigtwin PRIVATE rigtwin::model rigtwin::sim rigtwin::daq rigtwin::db
+  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_compile_definitions(rigtwin PRIVATE RIGTWIN_VERSION="${PROJECT_VERSION}"
+  RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+rigtwin_target_defaults(rigtwin)
+set_target_properties(rigtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,64 @@
+#include "cli_util.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <iostream>
+
+#include "rigtwin/model/error.hpp"
+
+namespace rigtwin::app {
+
+namespace {
+std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+}  // namespace
+
+double parse_number(std::string_view text, std::string_view flag) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (!text.empty() && *first == '+') ++first;
+  auto [ptr, ec] = std::from_chars(first, last, value);
+  if (text.empty() || ec != std::errc() || ptr != last) {
+    throw InputError(std::string(flag), "expected a number, got " + quoted(text));
+  }
+  if (!std::isfinite(value)) {
+    throw InputError(std::string(flag), "expected a finite number, got " + quoted(text));
+  }
+  return value;
+}
+
+std::vector<double> parse_number_list(std::string_view text, std::string_view flag) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find_first_of(", ", start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view item = text.substr(start, end - start);
+    if (!item.empty()) {
+      values.push_back(parse_number(item, std::string(flag) + "[" + std::to_string(values.size()) + "]"));
+    }
+    start = end + 1;
+  }
+  if (values.empty()) throw InputError(std::string(flag), "expected a comma-separated list of numbers");
+  return values;
+}
+
+double require_positive(double value, std::string_view flag) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw InputError(std::string(flag), "must be a finite number > 0, got " + std::to_string(value));
+  }
+  return value;
+}
+
+double require_non_negative(double value, std::string_view flag) {
+  if (!(value >= 0.0) || !std::isfinite(value)) {
+    throw InputError(std::string(flag), "must be a finite number >= 0, got " + std::to_string(value));
+  }
+  return value;
+}
+
+void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+}  // namespace rigtwin::app

@@ -1,0 +1,17 @@
+#pragma once
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself on the root CLI::App.
+// Handlers print results on stdout (text, or JSON with --json) and diagnostics through spdlog on
+// stderr; bad input throws rigtwin::InputError, which main() turns into one line and exit code 2.
+#include <CLI/CLI.hpp>
+
+namespace rigtwin::app {
+
+void add_motor_command(CLI::App& root);       // cmd_motor.cpp      (Eq. 2)
+void add_density_command(CLI::App& root);     // cmd_density.cpp    (Eq. 8)
+void add_psd_command(CLI::App& root);         // cmd_psd.cpp        (Eq. 3-7)
+void add_experiment_command(CLI::App& root);  // cmd_experiment.cpp (db/)
+void add_daq_command(CLI::App& root);         // cmd_daq.cpp        (daq/ -> db/)
+void add_sim_command(CLI::App& root);         // cmd_sim.cpp        (sim/)
+void add_demo_command(CLI::App& root);        // cmd_demo.cpp       (the main job)
+
+}  // namespace rigtwin::app

@@ -1,0 +1,51 @@
+// rigtwin: digital twin and data acquisition for a three-axis powder-vibration test rig.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "rigtwin/model/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App root{"rigtwin — digital twin and DAQ for a three-axis powder-vibration rig\n"
+                "(Yang et al., Materials 13, 4716 (2020)). Results on stdout, diagnostics on stderr."};
+  root.set_version_flag("--version", std::string("rigtwin ") + RIGTWIN_VERSION);
+  root.require_subcommand(1);
+  std::string log_level = "info";
+  bool quiet = false;
+  root.add_option("--log-level", log_level, "trace|debug|info|warn|error|off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  root.add_flag("-q,--quiet", quiet, "only errors on stderr");
+  root.parse_complete_callback([&] {
+    auto logger = spdlog::stderr_color_mt("rigtwin");
+    spdlog::set_default_logger(logger);
+    spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+    spdlog::set_level(quiet ? spdlog::level::err : spdlog::level::from_str(log_level));
+  });
+
+  rigtwin::app::add_motor_command(root);
+  rigtwin::app::add_density_command(root);
+  rigtwin::app::add_psd_command(root);
+  rigtwin::app::add_experiment_command(root);
+  rigtwin::app::add_daq_command(root);
+  rigtwin::app::add_sim_command(root);
+  rigtwin::app::add_demo_command(root);
+
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; usage errors exit 2 with CLI11's one-line message.
+    const int code = root.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const rigtwin::InputError& e) {
+    std::cerr << "rigtwin: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rigtwin: failed: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

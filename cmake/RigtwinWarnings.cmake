@@ -1,0 +1,41 @@
+# rigtwin_target_defaults(<target>): the project's warning set, applied to every
+# first-party target. Warnings become errors with -DRIGTWIN_WERROR=ON (CI presets).
+function(rigtwin_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+    -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  if(RIGTWIN_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# rigtwin_add_library(<name> SOURCES ... DEPS ...): one library per top-level
+# folder, public headers in <folder>/include/rigtwin/<name>/.
+function(rigtwin_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(rigtwin_${name} STATIC ${ARG_SOURCES})
+  add_library(rigtwin::${name} ALIAS rigtwin_${name})
+  target_include_directories(rigtwin_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(rigtwin_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  rigtwin_target_defaults(rigtwin_${name})
+endfunction()
+
+# rigtwin_add_test(<name> LABELS ... SOURCES ... DEPS ...): one GoogleTest
+# executable per module, each test registered with CTest and labelled.
+function(rigtwin_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(STATUS "rigtwin: ${name} has no test sources yet")
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  rigtwin_target_defaults(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -37,7 +37,7 @@ struct MotorSample {
 struct MotorFit {
   double effective_rated_speed_rpm = 0.0;  ///< k * 60 f_e: N_e that would explain the data
   double slip = 0.0;                       ///< 1 - k / k_nominal against the nameplate
-  double slip_standard_uncertainty = 0.0;  ///< from the residual scatter
+  double slip_standard_uncertainty = 0.0;  ///< from the residual scatter; NaN for 1 sample (no dof)
   double residual_rms_hz = 0.0;
   std::size_t sample_count = 0;
   [[nodiscard]] MotorModel model(const MotorRating& nameplate) const { return {nameplate, slip}; }

@@ -1,0 +1,138 @@
+#pragma once
+// Sensor runs: every sample a DAQ source delivers, stored losslessly in the project's SQLite file
+// (issue 4 "Recording"). Time is an integer tick count times a resolution (openDAQ-style), never a
+// drifting float clock. Samples go in batched transactions under WAL: a batch is committed when it
+// holds `batch_rows` ticks or its oldest row is `max_batch_age_s` old, so `kill -9` loses at most
+// the last uncommitted batch (~0.25 s) and leaves the file consistent. A run left 'running' by a
+// killed process is marked 'aborted' by mark_stale_runs_aborted() on the next start.
+//
+// Storage (see docs/schema.md for the measurement behind the choice): one row per (run, tick) in
+// `sensor_samples`, the channel values packed in a BLOB of little-endian IEEE-754 doubles.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rigtwin/db/sqlite.hpp"
+
+namespace rigtwin::db {
+
+struct SensorRunInfo {
+  std::string source_uri;                   ///< e.g. "serial:/dev/ttyUSB0?baud=115200", "virtual:"
+  std::optional<std::int64_t> experiment_id;///< experiments.id this run belongs to, if any
+  std::vector<std::string> channels;        ///< "top.x", "top.y", ... any subset of the 9
+  double tick_resolution_s = 1e-6;          ///< time = tick * tick_resolution_s (s)
+  std::string metadata_json = "{}";         ///< free-form source metadata (rig, sensor, rate...)
+};
+
+enum class RunStatus { running, complete, aborted };
+
+/// "running" / "complete" / "aborted".
+[[nodiscard]] std::string_view to_string(RunStatus status) noexcept;
+/// Inverse of to_string; throws rigtwin::InputError("status", ...) for anything else.
+[[nodiscard]] RunStatus run_status_from_string(std::string_view text);
+
+/// Writes one sensor run. Not thread-safe: one writer per thread, one Connection per writer
+/// (a second writer on the same file uses its own Connection; WAL lets readers continue).
+class SensorRunWriter {  // batched inserts in WAL; one transaction per batch
+ public:
+  /// Inserts the `sensor_runs` row (status 'running', started_at now) immediately, committed.
+  /// Throws rigtwin::InputError for an empty or unknown channel list, duplicate channels, a
+  /// non-positive tick resolution, invalid metadata or an unknown experiment id.
+  SensorRunWriter(Connection& db, const SensorRunInfo& info, std::size_t batch_rows = 4096,
+                  double max_batch_age_s = 0.2);
+  SensorRunWriter(const SensorRunWriter&) = delete;
+  SensorRunWriter& operator=(const SensorRunWriter&) = delete;
+  ~SensorRunWriter();  ///< flushes; leaves status 'running' if finish() was not called
+
+  [[nodiscard]] std::int64_t run_id() const noexcept { return mRunId; }
+
+  /// One tick: values_m.size() must equal channels.size() (std::invalid_argument otherwise);
+  /// values in metres; NaN = missing (stored and read back as NaN). Ticks need not be monotone
+  /// (out-of-order samples are the caller's to report via event()), but a (run, tick) pair is
+  /// unique: a repeated tick throws db::Error on commit of its batch.
+  void append(std::int64_t tick, std::span<const double> values_m);
+  /// A malformed input line, kept raw with its 1-based line number and the reason.
+  void quarantine(std::int64_t line_number, std::string_view raw, std::string_view reason);
+  /// A stream event at `tick`: kind "gap", "reconnect", "out_of_order", ... and a detail text.
+  void event(std::int64_t tick, std::string_view kind, std::string_view detail);
+  void flush();                   ///< commit the pending batch now
+  void finish(RunStatus status);  ///< flush + set status + ended_at; later appends throw
+
+  [[nodiscard]] std::uint64_t samples_written() const noexcept { return mSamplesWritten; }  ///< committed channel values
+  [[nodiscard]] std::uint64_t quarantined() const noexcept { return mQuarantined; }         ///< committed + pending lines
+
+ private:
+  void maybe_flush();
+
+  Connection& mDb;
+  std::int64_t mRunId = 0;
+  std::size_t mChannels = 0;
+  std::size_t mBatchRows;
+  std::chrono::steady_clock::duration mMaxBatchAge;
+  std::chrono::steady_clock::time_point mBatchStart{};
+  bool mFinished = false;
+  Statement mInsertSample;
+  Statement mInsertQuarantine;
+  Statement mInsertEvent;
+  // The pending batch, kept in memory and written in one transaction by flush().
+  std::vector<std::int64_t> mTicks;
+  std::vector<double> mValues;  // row-major mTicks.size() x mChannels
+  struct PendingLine { std::int64_t line_number; std::string raw, reason; };
+  struct PendingEvent { std::int64_t tick; std::string kind, detail; };
+  std::vector<PendingLine> mPendingLines;
+  std::vector<PendingEvent> mPendingEvents;
+  std::vector<unsigned char> mBlob;  // scratch for packing one row
+  std::uint64_t mSamplesWritten = 0;
+  std::uint64_t mQuarantined = 0;
+};
+
+struct SensorRunData {
+  std::int64_t run_id = 0;
+  SensorRunInfo info;
+  RunStatus status = RunStatus::running;
+  std::vector<std::int64_t> ticks;  ///< ascending tick order
+  std::vector<double> values_m;     ///< row-major, ticks.size() x channels; NaN = missing
+  std::uint64_t quarantined = 0;    ///< number of quarantined lines
+};
+
+struct SensorRunEvent {
+  std::int64_t tick = 0;
+  std::string kind, detail;
+};
+
+struct QuarantinedLine {
+  std::int64_t line_number = 0;
+  std::string raw, reason;
+};
+
+/// One line of list_sensor_runs().
+struct SensorRunSummary {
+  std::int64_t run_id = 0;
+  std::string source_uri;
+  std::optional<std::int64_t> experiment_id;
+  std::vector<std::string> channels;
+  double tick_resolution_s = 0.0;
+  RunStatus status = RunStatus::running;
+  std::string started_at;  ///< UTC ISO-8601
+  std::string ended_at;    ///< UTC ISO-8601, empty while running / if killed
+  std::uint64_t tick_count = 0;  ///< rows (ticks) stored
+  std::uint64_t quarantined = 0;
+  std::uint64_t events = 0;
+};
+
+/// Loads a run. Throws rigtwin::InputError("--run", "sensor run 42 not found") for an unknown id.
+[[nodiscard]] SensorRunData load_sensor_run(Connection& db, std::int64_t run_id);
+/// All runs, by id ascending.
+[[nodiscard]] std::vector<SensorRunSummary> list_sensor_runs(Connection& db);
+[[nodiscard]] std::vector<SensorRunEvent> load_sensor_run_events(Connection& db, std::int64_t run_id);
+[[nodiscard]] std::vector<QuarantinedLine> load_quarantined_lines(Connection& db, std::int64_t run_id);
+/// Marks every run still 'running' as 'aborted' (runs left by a killed process); returns how many.
+/// Call at start-up before a new recording, when no other process is recording into the file.
+int mark_stale_runs_aborted(Connection& db);
+
+}  // namespace rigtwin::db

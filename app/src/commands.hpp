@@ -10,6 +10,8 @@ void add_motor_command(CLI::App& root);       // cmd_motor.cpp      (Eq. 2)
 void add_density_command(CLI::App& root);     // cmd_density.cpp    (Eq. 8)
 void add_psd_command(CLI::App& root);         // cmd_psd.cpp        (Eq. 3-7)
 void add_experiment_command(CLI::App& root);  // cmd_experiment.cpp (db/)
+void add_powder_command(CLI::App& root);      // cmd_powder.cpp     (db/)
+void add_container_command(CLI::App& root);   // cmd_container.cpp  (db/)
 void add_daq_command(CLI::App& root);         // cmd_daq.cpp        (daq/ -> db/)
 void add_daq_analyze_subcommand(CLI::App& daq);  // cmd_daq_analyze.cpp, called by add_daq_command
 void add_sim_command(CLI::App& root);         // cmd_sim.cpp        (sim/)

@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   rigtwin::app::add_density_command(root);
   rigtwin::app::add_psd_command(root);
   rigtwin::app::add_experiment_command(root);
+  rigtwin::app::add_powder_command(root);
+  rigtwin::app::add_container_command(root);
   rigtwin::app::add_daq_command(root);
   rigtwin::app::add_sim_command(root);
   rigtwin::app::add_demo_command(root);

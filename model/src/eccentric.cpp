@@ -4,34 +4,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <string>
 
+#include "input_checks.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::model {
 
+using detail::format_number;
+using detail::require_finite;
+using detail::require_non_negative;
+using detail::require_positive;
+
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-void require_positive(double value, const char* field) {
-  if (!std::isfinite(value) || !(value > 0.0)) {
-    throw InputError(field, "expected a finite number > 0, got " + num(value));
-  }
-}
-
-void require_non_negative(double value, const std::string& field) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw InputError(field, "expected a finite number >= 0, got " + num(value));
-  }
-}
-
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 EccentricCalibration::EccentricCalibration(std::vector<EccentricPoint> points, double reference_load_kg)
@@ -40,9 +27,7 @@ EccentricCalibration::EccentricCalibration(std::vector<EccentricPoint> points, d
   if (mPoints.empty()) throw InputError("points", "expected at least 1 calibration point, got 0");
   for (std::size_t i = 0; i < mPoints.size(); ++i) {
     const std::string where = "points[" + std::to_string(i) + "]";
-    if (!std::isfinite(mPoints[i].setting)) {
-      throw InputError(where + ".setting", "expected a finite number, got " + num(mPoints[i].setting));
-    }
+    require_finite(mPoints[i].setting, where + ".setting");
     for (Axis a : kAxes) {
       require_non_negative(mPoints[i].amplitude_m[static_cast<std::size_t>(a)],
                            where + ".amplitude_m." + std::string(to_string(a)));
@@ -87,9 +72,7 @@ EccentricCalibration fit_eccentric_calibration(std::span<const EccentricMeasurem
   for (std::size_t i = 0; i < measurements.size(); ++i) {
     const auto& m = measurements[i];
     const std::string where = "measurements[" + std::to_string(i) + "]";
-    if (!std::isfinite(m.setting)) {
-      throw InputError(where + ".setting", "expected a finite number, got " + num(m.setting));
-    }
+    require_finite(m.setting, where + ".setting");
     require_non_negative(m.amplitude_m, where + ".amplitude_m");
     auto& acc = by_setting[m.setting];
     const auto ax = static_cast<std::size_t>(m.axis);
@@ -125,9 +108,7 @@ double exciter_amplitude_m(double eccentric_mass_kg, double eccentricity_m, doub
 double exciter_force_n(double eccentric_mass_kg, double eccentricity_m, double frequency_hz) {
   require_positive(eccentric_mass_kg, "eccentric_mass_kg");
   require_positive(eccentricity_m, "eccentricity_m");
-  if (!std::isfinite(frequency_hz) || frequency_hz < 0.0) {
-    throw InputError("frequency_hz", "expected a finite number >= 0, got " + num(frequency_hz));
-  }
+  require_non_negative(frequency_hz, "frequency_hz");
   const double w = 2.0 * kPi * frequency_hz;
   return eccentric_mass_kg * eccentricity_m * w * w;
 }

@@ -5,17 +5,16 @@
 #include <limits>
 #include <string>
 
+#include "input_checks.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::model {
 
 namespace {
 
-void require_positive(double value, const char* field) {
-  if (!std::isfinite(value) || !(value > 0.0)) {
-    throw InputError(field, "expected a finite number > 0, got " + std::to_string(value));
-  }
-}
+using detail::format_number;
+using detail::require_non_negative;
+using detail::require_positive;
 
 void check_rating(const MotorRating& rating) {
   require_positive(rating.rated_speed_rpm, "rated_speed_rpm");
@@ -32,12 +31,9 @@ double nominal_gain(const MotorRating& rating) {
 double MotorModel::speed_rev_s(double inverter_frequency_hz) const {
   check_rating(rating);
   if (!std::isfinite(slip) || slip < 0.0 || slip >= 1.0) {
-    throw InputError("slip", "expected a number in [0, 1), got " + std::to_string(slip));
+    throw InputError("slip", "expected a number in [0, 1), got " + format_number(slip));
   }
-  if (!std::isfinite(inverter_frequency_hz) || inverter_frequency_hz < 0.0) {
-    throw InputError("inverter_frequency_hz",
-                     "expected a finite number >= 0, got " + std::to_string(inverter_frequency_hz));
-  }
+  require_non_negative(inverter_frequency_hz, "inverter_frequency_hz");
   // Eq. 2: n = N_e f / (60 f_e). N_e is the nameplate speed, which already holds the rated slip;
   // `slip` is any extra slip under the rig's load.
   return (1.0 - slip) * nominal_gain(rating) * inverter_frequency_hz;
@@ -53,10 +49,7 @@ double MotorModel::excitation_frequency_hz(double inverter_frequency_hz) const {
 }
 
 double MotorModel::inverter_frequency_for_hz(double vibration_frequency_hz) const {
-  if (!std::isfinite(vibration_frequency_hz) || vibration_frequency_hz < 0.0) {
-    throw InputError("vibration_frequency_hz",
-                     "expected a finite number >= 0, got " + std::to_string(vibration_frequency_hz));
-  }
+  require_non_negative(vibration_frequency_hz, "vibration_frequency_hz");
   const double gain = speed_rev_s(1.0);  // validates rating and slip
   return vibration_frequency_hz / gain;
 }
@@ -69,14 +62,8 @@ MotorFit fit_motor(const MotorRating& nameplate, std::span<const MotorSample> sa
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const std::string idx = "samples[" + std::to_string(i) + "]";
     const auto& s = samples[i];
-    if (!std::isfinite(s.inverter_frequency_hz) || !(s.inverter_frequency_hz > 0.0)) {
-      throw InputError(idx + ".inverter_frequency_hz",
-                       "expected a finite number > 0, got " + std::to_string(s.inverter_frequency_hz));
-    }
-    if (!std::isfinite(s.measured_frequency_hz) || !(s.measured_frequency_hz > 0.0)) {
-      throw InputError(idx + ".measured_frequency_hz",
-                       "expected a finite number > 0, got " + std::to_string(s.measured_frequency_hz));
-    }
+    require_positive(s.inverter_frequency_hz, idx + ".inverter_frequency_hz");
+    require_positive(s.measured_frequency_hz, idx + ".measured_frequency_hz");
     sxx += s.inverter_frequency_hz * s.inverter_frequency_hz;
     sxy += s.inverter_frequency_hz * s.measured_frequency_hz;
   }

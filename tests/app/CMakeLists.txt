@@ -7,4 +7,9 @@ if(TEST_SOURCES)
     RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(test_app rigtwin)
+  # The report renderer is unit-tested in-process (report_test.cpp).
+  target_sources(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/src/report_svg.cpp
+    ${PROJECT_SOURCE_DIR}/app/src/report_figures.cpp ${PROJECT_SOURCE_DIR}/app/src/report_tables.cpp
+    ${PROJECT_SOURCE_DIR}/app/src/report_html.cpp)
+  target_include_directories(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 endif()

@@ -53,8 +53,8 @@ class SensorRunWriter {  // batched inserts in WAL; one transaction per batch
 
   /// One tick: values_m.size() must equal channels.size() (std::invalid_argument otherwise);
   /// values in metres; NaN = missing (stored and read back as NaN). Ticks need not be monotone
-  /// (out-of-order samples are the caller's to report via event()), but a (run, tick) pair is
-  /// unique: a repeated tick throws db::Error on commit of its batch.
+  /// nor unique (every sample is kept, in arrival order; out-of-order samples are the caller's
+  /// to report via event()); load_sensor_run returns them sorted by tick (stable).
   void append(std::int64_t tick, std::span<const double> values_m);
   /// A malformed input line, kept raw with its 1-based line number and the reason.
   void quarantine(std::int64_t line_number, std::string_view raw, std::string_view reason);

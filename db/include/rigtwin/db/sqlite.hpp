@@ -125,7 +125,8 @@ class Statement {
 };
 
 /// BEGIN IMMEDIATE (takes the write lock at once, so a busy database fails here, not half-way);
-/// the destructor rolls back unless commit() was called.
+/// the destructor rolls back unless commit() was called. Inside an open transaction it becomes a
+/// SAVEPOINT, committed or rolled back with the outer transaction.
 class Transaction {
  public:
   explicit Transaction(Connection& db);
@@ -138,6 +139,7 @@ class Transaction {
  private:
   Connection& mDb;
   bool mOpen = true;
+  bool mNested = false;
 };
 
 }  // namespace rigtwin::db

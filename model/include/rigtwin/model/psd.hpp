@@ -56,19 +56,35 @@ class SizeDistribution {
   [[nodiscard]] double min_m() const noexcept { return mMin_m; }
   [[nodiscard]] double max_m() const noexcept { return mMax_m; }
 
-  [[nodiscard]] double pdf(double d_m) const;       ///< per metre, truncated and renormalised
+  /// Per metre, truncated and renormalised; for mono-size +inf at the diameter, 0 elsewhere.
+  [[nodiscard]] double pdf(double d_m) const;
   [[nodiscard]] double cdf(double d_m) const;       ///< in [0, 1]
   [[nodiscard]] double quantile(double p) const;    ///< inverse of cdf, p in [0, 1]
   /// Analytic (or numerically integrated) moments and percentiles of the truncated distribution.
   [[nodiscard]] SizeStats stats() const;
-  /// `count` diameters (m), reproducible for a seed.
+  /// `count` diameters (m), reproducible for a seed: quantile(uniform_from_bits(x)) for the
+  /// successive outputs x of std::mt19937_64(seed) (which the C++ standard fixes bit for bit).
   [[nodiscard]] std::vector<double> sample(std::size_t count, std::uint64_t seed) const;
 
  private:
+  [[nodiscard]] double quantile_unchecked(double p) const;
+
   Kind mKind;
   double mMin_m = 0.0;
   double mMax_m = 0.0;
+  double mCdfLo = 0.0;  ///< untruncated CDF at mMin_m
+  double mCdfHi = 1.0;  ///< untruncated CDF at mMax_m
 };
+
+/// Standard normal CDF Phi(z) = erfc(-z / sqrt 2) / 2 (accurate in the lower tail).
+[[nodiscard]] double standard_normal_cdf(double z) noexcept;
+/// Phi^-1(p) for p in (0, 1): Acklam's rational approximation refined by one Halley step on
+/// erfc, relative error ~1e-15; -inf / +inf at p = 0 / 1, NaN outside [0, 1].
+[[nodiscard]] double standard_normal_quantile(double p) noexcept;
+/// A double uniform on the open interval (0, 1) from the top 53 bits of a 64-bit word:
+/// ((bits >> 11) + 0.5) 2^-53. Defined here (not std::uniform_real_distribution, whose algorithm
+/// the standard leaves open) so a seed gives the same diameters with every standard library.
+[[nodiscard]] double uniform_from_bits(std::uint64_t bits) noexcept;
 
 /// Statistics of a sample of diameters (Eq. 4 for sigma; d10/d50/d90 by linear interpolation
 /// of the sorted sample). Throws InputError on an empty sample.

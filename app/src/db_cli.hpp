@@ -1,0 +1,22 @@
+#pragma once
+// Opening the project's SQLite file from a subcommand (`--db FILE`, default rigtwin.db in the
+// current folder): failures a user can fix (missing, read-only, locked, not a database, newer
+// schema) become rigtwin::InputError("--db", ...) so main() prints one line and exits 2.
+#include <functional>
+#include <string>
+
+#include "rigtwin/db/sqlite.hpp"
+
+namespace rigtwin::app {
+
+inline constexpr const char* cDefaultDbFile = "rigtwin.db";
+
+/// Creates the file if missing and migrates it (add, record).
+[[nodiscard]] db::Connection open_db_for_write(const std::string& file);
+/// The file must exist; opened writable when possible (so an old schema is migrated), else
+/// read-only (list, show, export on a write-protected file).
+[[nodiscard]] db::Connection open_db_for_read(const std::string& file);
+/// Runs `body`, turning user-fixable db::Error into InputError("--db", what).
+void with_db_errors(const std::function<void()>& body);
+
+}  // namespace rigtwin::app

@@ -1,2 +1,0 @@
-// placeholder so the target has a source; delete once daq/src has real sources.
-namespace rigtwin::daq {}

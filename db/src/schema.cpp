@@ -1,0 +1,244 @@
+// Schema migrations (see schema.hpp and docs/schema.md). Units are in every column name.
+#include "rigtwin/db/schema.hpp"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <string_view>
+
+#include "rigtwin/model/error.hpp"
+
+namespace rigtwin::db {
+
+namespace {
+
+// Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
+constexpr std::array<std::string_view, 3> cMigrations = {
+    // 0 -> 1: the experiment store (issue 2).
+    R"sql(
+CREATE TABLE rigs (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE CHECK (length(name) > 0),
+  protocol_height_count INTEGER NOT NULL DEFAULT 10 CHECK (protocol_height_count >= 1),
+  table_count INTEGER NOT NULL DEFAULT 3 CHECK (table_count >= 1),
+  note TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE rig_motors (
+  rig_id INTEGER NOT NULL REFERENCES rigs(id) ON DELETE CASCADE,
+  axis TEXT NOT NULL CHECK (axis IN ('x', 'y', 'z')),
+  rated_speed_rpm REAL NOT NULL CHECK (rated_speed_rpm > 0),
+  rated_frequency_hz REAL NOT NULL CHECK (rated_frequency_hz > 0),
+  note TEXT NOT NULL DEFAULT '',
+  PRIMARY KEY (rig_id, axis)
+);
+CREATE TABLE eccentric_calibration (
+  rig_id INTEGER NOT NULL REFERENCES rigs(id) ON DELETE CASCADE,
+  axis TEXT NOT NULL CHECK (axis IN ('x', 'y', 'z')),
+  setting REAL NOT NULL,
+  amplitude_m REAL NOT NULL CHECK (amplitude_m >= 0),
+  reference_load_kg REAL NOT NULL CHECK (reference_load_kg >= 0),
+  PRIMARY KEY (rig_id, axis, setting)
+);
+CREATE TABLE powders (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE CHECK (length(name) > 0),
+  material_key TEXT NOT NULL,
+  particle_density_kg_m3 REAL NOT NULL CHECK (particle_density_kg_m3 > 0),
+  particle_density_uncertainty_kg_m3 REAL NOT NULL DEFAULT 0
+    CHECK (particle_density_uncertainty_kg_m3 >= 0),
+  psd_kind TEXT NOT NULL CHECK (psd_kind IN ('mono', 'gaussian', 'lognormal', 'measured')),
+  psd_diameter_m REAL CHECK (psd_diameter_m > 0),
+  psd_mean_m REAL CHECK (psd_mean_m > 0),
+  psd_std_m REAL CHECK (psd_std_m >= 0),
+  psd_geometric_mean_m REAL CHECK (psd_geometric_mean_m > 0),
+  psd_geometric_std REAL CHECK (psd_geometric_std > 1),
+  note TEXT NOT NULL DEFAULT '',
+  CHECK ((psd_kind = 'mono' AND psd_diameter_m IS NOT NULL)
+      OR (psd_kind = 'gaussian' AND psd_mean_m IS NOT NULL AND psd_std_m IS NOT NULL)
+      OR (psd_kind = 'lognormal' AND psd_geometric_mean_m IS NOT NULL AND psd_geometric_std IS NOT NULL)
+      OR psd_kind = 'measured')
+);
+CREATE TABLE powder_psd_points (
+  powder_id INTEGER NOT NULL REFERENCES powders(id) ON DELETE CASCADE,
+  diameter_m REAL NOT NULL CHECK (diameter_m > 0),
+  cumulative_percent REAL NOT NULL CHECK (cumulative_percent BETWEEN 0 AND 100),
+  PRIMARY KEY (powder_id, diameter_m)
+);
+CREATE TABLE containers (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE CHECK (length(name) > 0),
+  inner_diameter_m REAL NOT NULL CHECK (inner_diameter_m > 0),
+  height_m REAL NOT NULL CHECK (height_m > 0),
+  diameter_tolerance_m REAL NOT NULL DEFAULT 0 CHECK (diameter_tolerance_m >= 0),
+  note TEXT NOT NULL DEFAULT ''
+);
+CREATE TABLE experiments (
+  id INTEGER PRIMARY KEY,
+  rig_id INTEGER NOT NULL REFERENCES rigs(id),
+  powder_id INTEGER NOT NULL REFERENCES powders(id),
+  container_id INTEGER NOT NULL REFERENCES containers(id),
+  powder_mass_kg REAL NOT NULL CHECK (powder_mass_kg > 0),
+  balance_resolution_kg REAL NOT NULL CHECK (balance_resolution_kg >= 0),
+  inverter_frequency_x_hz REAL NOT NULL DEFAULT 0 CHECK (inverter_frequency_x_hz >= 0),
+  inverter_frequency_y_hz REAL NOT NULL DEFAULT 0 CHECK (inverter_frequency_y_hz >= 0),
+  inverter_frequency_z_hz REAL NOT NULL DEFAULT 0 CHECK (inverter_frequency_z_hz >= 0),
+  eccentric_setting_x REAL NOT NULL DEFAULT 0,
+  eccentric_setting_y REAL NOT NULL DEFAULT 0,
+  eccentric_setting_z REAL NOT NULL DEFAULT 0,
+  vibration_duration_s REAL NOT NULL CHECK (vibration_duration_s >= 0),
+  carrying_table TEXT NOT NULL CHECK (carrying_table IN ('top', 'middle', 'bottom')),
+  operator TEXT NOT NULL DEFAULT '',
+  note TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL
+);
+CREATE INDEX experiments_by_powder ON experiments(powder_id);
+CREATE TABLE height_readings (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  phase TEXT NOT NULL CHECK (phase IN ('before', 'after')),
+  point_index INTEGER NOT NULL CHECK (point_index >= 0),
+  height_m REAL NOT NULL CHECK (height_m > 0),
+  PRIMARY KEY (experiment_id, phase, point_index)
+);
+CREATE TABLE experiment_densities (
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+  phase TEXT NOT NULL CHECK (phase IN ('before', 'after')),
+  packing_density REAL NOT NULL,
+  standard_uncertainty REAL NOT NULL,
+  bulk_density_kg_m3 REAL NOT NULL,
+  mean_height_m REAL NOT NULL,
+  height_std_m REAL NOT NULL,
+  container_volume_m3 REAL NOT NULL,
+  rel_u_height REAL NOT NULL,
+  rel_u_mass REAL NOT NULL,
+  rel_u_diameter REAL NOT NULL,
+  rel_u_particle_density REAL NOT NULL,
+  PRIMARY KEY (experiment_id, phase)
+);
+)sql",
+    // 1 -> 2: sensor runs (issue 4). Samples: one row per (run, append order), the channel values
+    // packed as little-endian doubles; WITHOUT ROWID keeps it one B-tree (see docs/schema.md).
+    R"sql(
+CREATE TABLE sensor_runs (
+  id INTEGER PRIMARY KEY,
+  experiment_id INTEGER REFERENCES experiments(id) ON DELETE SET NULL,
+  source_uri TEXT NOT NULL,
+  channels TEXT NOT NULL CHECK (length(channels) > 0),
+  tick_resolution_s REAL NOT NULL CHECK (tick_resolution_s > 0),
+  status TEXT NOT NULL CHECK (status IN ('running', 'complete', 'aborted')),
+  started_at TEXT NOT NULL,
+  ended_at TEXT,
+  metadata_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(metadata_json))
+);
+CREATE TABLE sensor_samples (
+  run_id INTEGER NOT NULL REFERENCES sensor_runs(id) ON DELETE CASCADE,
+  seq INTEGER NOT NULL,
+  tick INTEGER NOT NULL,
+  values_le BLOB NOT NULL,
+  PRIMARY KEY (run_id, seq)
+) WITHOUT ROWID;
+CREATE TABLE sensor_quarantine (
+  id INTEGER PRIMARY KEY,
+  run_id INTEGER NOT NULL REFERENCES sensor_runs(id) ON DELETE CASCADE,
+  line_number INTEGER NOT NULL,
+  raw TEXT NOT NULL,
+  reason TEXT NOT NULL
+);
+CREATE INDEX sensor_quarantine_by_run ON sensor_quarantine(run_id);
+CREATE TABLE sensor_events (
+  id INTEGER PRIMARY KEY,
+  run_id INTEGER NOT NULL REFERENCES sensor_runs(id) ON DELETE CASCADE,
+  tick INTEGER NOT NULL,
+  kind TEXT NOT NULL CHECK (length(kind) > 0),
+  detail TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX sensor_events_by_run ON sensor_events(run_id);
+)sql",
+    // 2 -> 3: simulations (issue 5 fills them).
+    R"sql(
+CREATE TABLE simulations (
+  id INTEGER PRIMARY KEY,
+  experiment_id INTEGER REFERENCES experiments(id) ON DELETE SET NULL,
+  scene_text TEXT NOT NULL,
+  code_version TEXT NOT NULL,
+  seed INTEGER NOT NULL,
+  threads INTEGER NOT NULL CHECK (threads >= 1),
+  dt_s REAL NOT NULL CHECK (dt_s > 0),
+  wall_s REAL CHECK (wall_s >= 0),
+  physics_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(physics_json)),
+  status TEXT NOT NULL CHECK (status IN ('running', 'complete', 'failed', 'aborted')),
+  created_at TEXT NOT NULL
+);
+CREATE TABLE simulation_results (
+  simulation_id INTEGER NOT NULL REFERENCES simulations(id) ON DELETE CASCADE,
+  key TEXT NOT NULL,
+  value REAL,
+  unit TEXT NOT NULL DEFAULT '',
+  PRIMARY KEY (simulation_id, key)
+);
+CREATE TABLE simulation_series (
+  simulation_id INTEGER NOT NULL REFERENCES simulations(id) ON DELETE CASCADE,
+  name TEXT NOT NULL,
+  t_s REAL NOT NULL,
+  value REAL
+);
+CREATE INDEX simulation_series_by_name ON simulation_series(simulation_id, name, t_s);
+)sql",
+};
+
+}  // namespace
+
+int latest_schema_version() noexcept { return static_cast<int>(cMigrations.size()); }
+
+int schema_version(Connection& db) {
+  Statement st = db.prepare("PRAGMA user_version");
+  st.step();
+  return static_cast<int>(st.column_int64(0));
+}
+
+void migrate(Connection& db, int target_version) {
+  const int latest = latest_schema_version();
+  if (target_version < 0) target_version = latest;
+  int version = schema_version(db);
+  if (version > latest)
+    throw InputError(db.file(), "database schema version " + std::to_string(version) +
+                                    " is newer than this rigtwin knows (" + std::to_string(latest) +
+                                    "); refusing to open it — use a newer rigtwin");
+  if (version >= target_version) return;
+  if (db.read_only())
+    throw InputError(db.file(), "database schema version " + std::to_string(version) +
+                                    " needs migrating to " + std::to_string(target_version) +
+                                    ", but the file was opened read-only");
+  while (version < target_version) {
+    Transaction tx(db);
+    // Re-read inside the write lock: another process may have migrated meanwhile.
+    version = schema_version(db);
+    if (version >= target_version) break;
+    db.exec(cMigrations[static_cast<std::size_t>(version)]);
+    // PRAGMA takes no bound parameters; the value is our own integer, not user input.
+    db.exec("PRAGMA user_version = " + std::to_string(version + 1));
+    tx.commit();
+    ++version;
+  }
+}
+
+Connection open_database(const std::string& file, OpenMode mode) {
+  Connection db(file, mode);
+  migrate(db);
+  return db;
+}
+
+std::string utc_now_iso8601() {
+  using namespace std::chrono;
+  const auto now = system_clock::now();
+  const std::time_t t = system_clock::to_time_t(now);
+  const auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  return buf;
+}
+
+}  // namespace rigtwin::db

@@ -1,0 +1,100 @@
+#pragma once
+// From a scene to a run: SceneSpec -> EngineConfig + particles (random sequential insertion
+// here, explicit lists, data files, checkpoints), then the stage runner (settle / vibrate / rest
+// with their stop criteria) that takes the measurements on a schedule and writes the outputs.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rigtwin/sim/checkpoint.hpp"
+#include "rigtwin/sim/config.hpp"
+#include "rigtwin/sim/measure.hpp"
+#include "rigtwin/sim/particles.hpp"
+#include "rigtwin/sim/scene.hpp"
+#include "rigtwin/sim/simulation.hpp"
+
+namespace rigtwin::sim {
+
+struct BuiltScene {
+  EngineConfig config;          ///< motion: none (each stage sets its own)
+  ParticleStore particles;
+  std::optional<Checkpoint> restart;   ///< insertion method "checkpoint"
+  std::vector<std::string> notes;      ///< what was done, for the log (insertion, sizes, ...)
+  double mean_diameter_m = 0.0;
+};
+
+/// The engine configuration of a scene (no particles), with the container walls and the
+/// motion of none.
+[[nodiscard]] EngineConfig engine_config(const SceneSpec& scene);
+
+/// Builds config and particles. Random insertion follows peers/gen_init.py: sizes from the PSD
+/// (seeded), largest first, centres uniform in the insertion cylinder (radius R - r_i - c,
+/// z in [z_min + r_i + c, z_top - r_i], the top set by the fill fraction), no overlaps.
+/// Throws InputError("insertion", ...) when a particle cannot be placed.
+[[nodiscard]] BuiltScene build_scene(const SceneSpec& scene);
+
+/// Spheres of a particle store as separate x, y, z, r arrays (for measure.hpp).
+struct SphereArrays {
+  std::vector<double> x, y, z, r;
+  [[nodiscard]] SphereSpan span() const { return {x, y, z, r}; }
+};
+[[nodiscard]] SphereArrays sphere_arrays(const ParticleStore& p);
+
+/// The measurements of the issue ("Measurements, as the experiment measures").
+struct Measurements {
+  std::vector<SlabResult> slabs;            ///< at scene.measure.slab_heights_m
+  std::vector<bool> slab_below_surface;     ///< slab top under the bed surface (else partly empty)
+  std::optional<PeerRegionResult> peer;
+  std::optional<BulkDensityResult> bulk;
+  double coordination_number = 0.0;          ///< 2 N_c / N from the engine's contacts
+  double coordination_number_interior = 0.0; ///< particles with centres in the peer region
+  double surface_z_m = 0.0;                  ///< 99th percentile of centre heights
+};
+[[nodiscard]] Measurements measure_bed(const Simulation& sim, const SceneSpec& scene, double mean_diameter_m);
+
+struct StageReport {
+  std::string name;
+  std::string kind;
+  std::int64_t steps = 0;
+  double start_time_s = 0.0;
+  double end_time_s = 0.0;
+  std::string stop_reason;
+  double kinetic_energy_j = 0.0;
+  double packing_fraction = 0.0;   ///< peer region at the end (NaN if not measurable)
+};
+
+struct RunOptions {
+  std::filesystem::path out_dir;   ///< empty: write no files
+  int threads = 0;                 ///< > 0 overrides the scene
+};
+
+struct RunReport {
+  std::string scene_name;
+  std::size_t particles = 0;
+  std::int64_t steps = 0;
+  double simulated_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double particle_steps_per_s = 0.0;
+  double dt_s = 0.0;
+  std::string dt_reason;
+  int threads = 1;
+  std::vector<PhysicsTerm> physics;
+  double kinetic_energy_j = 0.0;
+  double max_overlap_over_radius = 0.0;
+  std::size_t particles_lost = 0;
+  std::size_t memory_bytes = 0;
+  std::vector<StageReport> stages;
+  Measurements measurements;
+  std::vector<std::string> notes;
+  std::vector<std::filesystem::path> files;   ///< outputs written
+};
+
+/// Runs every stage of the scene. Outputs (when opts.out_dir is set): series.csv, final.dump
+/// (+ frames at dump_interval_s), particles_final.vtk / container_final.vtk (+ frames),
+/// particles_final.csv (when output.final_state_csv), stage checkpoints.
+/// Throws InstabilityError from the engine and InputError for bad input.
+[[nodiscard]] RunReport run_scene(const SceneSpec& scene, const RunOptions& opts);
+
+}  // namespace rigtwin::sim

@@ -1,0 +1,60 @@
+#pragma once
+// Tangential force, Eq. 13 as read in reference-physics.md and as LIGGGHTS `tangential history`
+// (peers/README): a Mindlin spring k_t = 8 G* sqrt(R* xi) on the tangential displacement xi_t
+// accumulated over the contact's life, projected into the current tangent plane each step,
+// plus damping gamma_t v_t; Coulomb limit |F_t| <= mu |F_n| with F_n including its damping.
+// While sliding the spring is reset to sit on the limit and no damping is added (LIGGGHTS'
+// convention, which the peer comparison needs).
+#include <cmath>
+
+#include "rigtwin/sim/contact/geometry.hpp"
+#include "rigtwin/sim/contact/pair_material.hpp"
+
+namespace rigtwin::sim::contact {
+
+struct MindlinTangential {
+  static constexpr const char* cName = "mindlin_history";
+  struct Params {
+    double kt_coef = 0.0;     ///< 8 G*
+    double damp_sqrt = 0.0;   ///< gamma_t = damp_sqrt sqrt(k_t m*) + damp_lin k_t
+    double damp_lin_s = 0.0;
+    double mu = 0.0;
+  };
+  struct State {
+    Vec3 spring_m{};  ///< xi_t
+    [[nodiscard]] bool live() const noexcept { return spring_m.x != 0.0 || spring_m.y != 0.0 || spring_m.z != 0.0; }
+    void reset() noexcept { spring_m = {}; }
+    void flip() noexcept { spring_m = -spring_m; }  ///< the same contact seen from j
+  };
+  static Params make_params(const PairMaterial& inM) noexcept {
+    return {8.0 * inM.g_star_pa, inM.tangential_damping_sqrt, inM.tangential_damping_linear_s, inM.friction};
+  }
+  /// @param inLoad Coulomb load |F_n| (N), adhesion offset included.
+  [[nodiscard]] static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
+                                     double inLoad, State& ioS) noexcept {
+    const double kt = inP.kt_coef * inFn.contact_radius_m;
+    // Project the stored spring into the current tangent plane, then add this step's slip.
+    Vec3 s = ioS.spring_m;
+    s -= dot(s, inG.n) * inG.n;
+    s += inG.dt_s * inG.vt_m_s;
+    Vec3 ft = -kt * s;
+    const double ft2 = norm2(ft);
+    const double fmax = inP.mu * inLoad;
+    if (ft2 > fmax * fmax) {
+      if (kt > 0.0) {
+        ft *= fmax / std::sqrt(ft2);
+        s = (-1.0 / kt) * ft;
+      } else {
+        ft = {};
+        s = {};
+      }
+    } else {
+      const double gamma = inP.damp_sqrt * std::sqrt(kt * inG.m_eff_kg) + inP.damp_lin_s * kt;
+      ft -= gamma * inG.vt_m_s;
+    }
+    ioS.spring_m = s;
+    return ft;
+  }
+};
+
+}  // namespace rigtwin::sim::contact

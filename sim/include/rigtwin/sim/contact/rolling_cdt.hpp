@@ -1,0 +1,36 @@
+#pragma once
+// Constant directional torque rolling resistance, Eq. 10, as LIGGGHTS `rolling_friction cdt`
+// (peers/README): M_r = -mu_r (k_n xi) R* w_rel / |w_rel|, k_n xi the elastic Hertz force and
+// w_rel with its component along n removed. Eq. 10 writes R_i; LIGGGHTS (and the peer scene)
+// use R*, as here. Anti-chatter: the magnitude is limited so that this torque alone cannot
+// reverse w_rel within one step: |M_r| <= |w_rel| / (dt (1/I_i + 1/I_j)) (reference-physics.md).
+#include <algorithm>
+#include <cmath>
+
+#include "rigtwin/sim/contact/geometry.hpp"
+#include "rigtwin/sim/contact/pair_material.hpp"
+
+namespace rigtwin::sim::contact {
+
+struct RollingCdt {
+  static constexpr const char* cName = "cdt";
+  struct Params {
+    double mu_r = 0.0;
+  };
+  using State = NoState;
+  static Params make_params(const PairMaterial& inM) noexcept { return {inM.rolling_friction}; }
+  [[nodiscard]] static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
+                                     State&) noexcept {
+    Vec3 w = inG.w_rel_rad_s;
+    w -= dot(w, inG.n) * inG.n;
+    const double w2 = norm2(w);
+    if (!(w2 > 0.0)) return {};
+    const double wmag = std::sqrt(w2);
+    const double inv_i_sum = inG.inv_inertia_i + inG.inv_inertia_j;
+    const double limit = wmag / (inG.dt_s * inv_i_sum);
+    const double torque = std::min(inP.mu_r * std::max(inFn.elastic_n, 0.0) * inG.r_eff_m, limit);
+    return (-torque / wmag) * w;
+  }
+};
+
+}  // namespace rigtwin::sim::contact

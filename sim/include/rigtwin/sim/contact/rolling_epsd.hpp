@@ -1,0 +1,55 @@
+#pragma once
+// Elastic-plastic spring-dashpot rolling resistance (Ai et al., Powder Technol. 206, 269, 2011,
+// model type C; LIGGGHTS `epsd`). A rolling spring torque M_k accumulates -k_r dtheta with
+// dtheta = w_rel,t dt, is projected into the tangent plane each step and limited to
+// M_max = mu_r R* F_n (elastic part); below the limit a viscous torque -C_r w_rel,t is added,
+// C_r = 2 eta_r sqrt(I_r k_r). k_r = 2.25 k_n mu_r^2 R*^2 (Ai et al. Eq. 13, k_n the secant
+// normal stiffness); I_r = 1 / (1/(I_i + m_i R_i^2) + 1/(I_j + m_j R_j^2)) (Ai et al. Eq. 15).
+#include <algorithm>
+#include <cmath>
+
+#include "rigtwin/sim/contact/geometry.hpp"
+#include "rigtwin/sim/contact/pair_material.hpp"
+
+namespace rigtwin::sim::contact {
+
+struct RollingEpsd {
+  static constexpr const char* cName = "epsd";
+  struct Params {
+    double mu_r = 0.0;
+    double eta_r = 0.0;
+  };
+  struct State {
+    Vec3 torque_n_m{};  ///< M_k
+    [[nodiscard]] bool live() const noexcept { return torque_n_m.x != 0.0 || torque_n_m.y != 0.0 || torque_n_m.z != 0.0; }
+    void reset() noexcept { torque_n_m = {}; }
+    void flip() noexcept { torque_n_m = -torque_n_m; }  ///< the same contact seen from j
+  };
+  static Params make_params(const PairMaterial& inM) noexcept { return {inM.rolling_friction, inM.rolling_damping}; }
+  [[nodiscard]] static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
+                                     State& ioS) noexcept {
+    Vec3 w = inG.w_rel_rad_s;
+    w -= dot(w, inG.n) * inG.n;
+    const double kr = 2.25 * inFn.secant_stiffness_n_m * inP.mu_r * inP.mu_r * inG.r_eff_m * inG.r_eff_m;
+    Vec3 mk = ioS.torque_n_m;
+    mk -= dot(mk, inG.n) * inG.n;
+    mk -= (kr * inG.dt_s) * w;
+    const double mmax = inP.mu_r * inG.r_eff_m * std::max(inFn.elastic_n, 0.0);
+    const double m2 = norm2(mk);
+    Vec3 out = mk;
+    if (m2 > mmax * mmax) {
+      mk *= (m2 > 0.0 ? mmax / std::sqrt(m2) : 0.0);
+      out = mk;
+    } else {
+      const double ii = 1.0 / inG.inv_inertia_i + inG.mass_i * inG.radius_i * inG.radius_i;
+      const double ij = inG.inv_inertia_j > 0.0 ? 1.0 / inG.inv_inertia_j + inG.mass_j * inG.radius_j * inG.radius_j : 0.0;
+      const double ir = ij > 0.0 ? 1.0 / (1.0 / ii + 1.0 / ij) : ii;
+      const double cr = 2.0 * inP.eta_r * std::sqrt(ir * kr);
+      out -= cr * w;
+    }
+    ioS.torque_n_m = mk;
+    return out;
+  }
+};
+
+}  // namespace rigtwin::sim::contact

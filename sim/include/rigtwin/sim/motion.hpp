@@ -1,0 +1,60 @@
+#pragma once
+// Rigid container motion, one law per axis (x, y, z). The walls that move follow the displacement
+// D(t) exactly (positions are set from D(t), never integrated, so they cannot drift) and their
+// velocity D'(t) enters the contact's relative velocity.
+#include <array>
+#include <variant>
+#include <vector>
+
+#include "rigtwin/sim/vec3.hpp"
+
+namespace rigtwin::sim {
+
+/// The axis does not move.
+struct NoMotion {};
+
+/// Eq. 15-16: S = A r(tau) sin(2 pi f tau + phi), tau = t - start, with an optional C1 ramp
+/// r(tau) = (1 - cos(pi tau / ramp)) / 2 for tau < ramp (r = 1 without ramp). Before `start` the
+/// axis rests at S(start), so a nonzero phase without ramp starts with a velocity jump only.
+struct SineMotion {
+  double amplitude_m = 0.0;
+  double frequency_hz = 0.0;
+  double phase_rad = 0.0;
+  double start_s = 0.0;
+  double ramp_s = 0.0;
+};
+
+/// The peer scene S2 floor: S = A (1 - cos 2 pi f (t - start)), starting at rest at S = 0
+/// (LAMMPS `wiggle`), see shared/peer-scene.md.
+struct OneMinusCosMotion {
+  double amplitude_m = 0.0;
+  double frequency_hz = 0.0;
+  double start_s = 0.0;
+};
+
+/// A measured displacement time series, linearly interpolated (velocity = slope of the segment);
+/// held at the first / last value outside the samples. Times strictly increasing.
+struct SampledMotion {
+  std::vector<double> times_s;
+  std::vector<double> displacement_m;
+};
+
+using AxisMotion = std::variant<NoMotion, SineMotion, OneMinusCosMotion, SampledMotion>;
+
+struct ContainerMotion {
+  std::array<AxisMotion, 3> axes{};  ///< x, y, z
+  /// Displacement (m) and velocity (m/s) at time t (s).
+  [[nodiscard]] Vec3 displacement(double inT) const;
+  [[nodiscard]] Vec3 velocity(double inT) const;
+  [[nodiscard]] bool moves() const noexcept;
+  /// Upper bound of |velocity| over all time (m/s), for the energy runaway check.
+  [[nodiscard]] double peak_speed() const;
+  /// Throws rigtwin::InputError naming `inWhere` for negative amplitudes, non-positive
+  /// frequencies or unsorted samples.
+  void validate(const char* inWhere) const;
+};
+
+[[nodiscard]] double axis_displacement(const AxisMotion& inM, double inT);
+[[nodiscard]] double axis_velocity(const AxisMotion& inM, double inT);
+
+}  // namespace rigtwin::sim

@@ -1,0 +1,493 @@
+#pragma once
+// PairKernel<Law>: the generic force loop, instantiated once per contact-law composition.
+//
+// Determinism. Every particle's force is summed in one canonical order: m g, then its pairs
+// (k, i) with k < i in ascending k, then its pairs (i, j) with j > i in ascending j, then the
+// walls in configuration order. Pairs out of contact add nothing (they are skipped, not added as
+// zero), so the sum does not depend on which extra pairs the Verlet list holds either.
+//  - 1 thread: a scatter loop over the half list (each pair evaluated once, j gets -F), which
+//    produces exactly that order.
+//  - n threads: each pair's result goes to its own slot of a pair array, then every particle
+//    gathers its slots in the same canonical order through a reverse (CSR) index.
+// Both give the same bits, for any thread count.
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "cell_grid.hpp"
+#include "kernel.hpp"
+#include "rigtwin/sim/contact/composed.hpp"
+
+namespace rigtwin::sim::detail {
+
+template <class Law>
+class PairKernel final : public KernelBase {
+  using Params = typename Law::Params;
+  using State = typename Law::State;
+  static constexpr bool cHasState = Law::cHasState;
+  static constexpr bool cHasAdhesion = Law::cHasAdhesion;
+
+  struct Pending {
+    std::uint32_t i, j;
+    State s;
+  };
+
+ public:
+  explicit PairKernel(const MaterialTables& inT) : mTypes(inT.types), mWallMaterials(inT.wall_materials) {
+    for (const auto& m : inT.pair) mPairParams.push_back(Law::make_params(m));
+    for (const auto& m : inT.wall) mWallParams.push_back(Law::make_params(m));
+  }
+
+  double interaction_range(double inMaxReff) const override {
+    double r = 0.0;
+    for (const auto& p : mPairParams) r = std::max(r, Law::range_m(p, inMaxReff));
+    for (const auto& p : mWallParams) r = std::max(r, Law::range_m(p, 2.0 * inMaxReff));
+    return r;
+  }
+
+  void permute(std::span<const std::uint32_t> inOrder) override {
+    collect_pending();
+    std::vector<std::uint32_t> new_of_old(inOrder.size());
+    for (std::size_t k = 0; k < inOrder.size(); ++k) new_of_old[inOrder[k]] = static_cast<std::uint32_t>(k);
+    for (auto& p : mPending) {
+      p.i = new_of_old[p.i];
+      p.j = new_of_old[p.j];
+      if (p.i > p.j) {
+        std::swap(p.i, p.j);
+        p.s.flip();
+      }
+    }
+    std::sort(mPending.begin(), mPending.end(), [](const Pending& a, const Pending& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+    for (auto& w : mWallPending) {
+      for (auto& e : w) e.first = new_of_old[e.first];
+      std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    mOffsets.clear();
+    mNbr.clear();
+    mState.clear();
+    for (auto& w : mWalls) w = {};
+    mRestored = true;  // the remapped history waits for the rebuild
+  }
+
+  void rebuild(const ParticleStore& inP, std::span<const WallRuntime> inWalls, double inSkin, int inThreads) override {
+    collect_pending();
+    const auto pos = inP.positions();
+    const auto rad = inP.radii();
+    const double range = interaction_range(inP.max_radius());
+    const double extra = range + inSkin;
+    Box limit = container_box(inWalls, 2.0 * inP.max_radius() + extra);
+    mGrid.build(pos, 2.0 * inP.max_radius() + extra, limit, inThreads);
+    mGrid.half_list(pos, rad, extra, inThreads, mOffsets, mNbr);
+    const std::size_t n = inP.size();
+    if constexpr (cHasState) {
+      mState.assign(mNbr.size(), State{});
+      std::size_t q = 0;
+      for (std::size_t i = 0; i < n && q < mPending.size(); ++i) {
+        for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1] && q < mPending.size(); ++k) {
+          const std::uint32_t j = mNbr[k];
+          while (q < mPending.size() && (mPending[q].i < i || (mPending[q].i == i && mPending[q].j < j))) ++q;
+          if (q < mPending.size() && mPending[q].i == i && mPending[q].j == j) mState[k] = mPending[q++].s;
+        }
+      }
+    }
+    mPending.clear();
+    // Reverse index for the threaded gather: pairs by their second particle, ascending k.
+    mThreadedBuffers = inThreads > 1;
+    if (mThreadedBuffers) {
+      mRevOffsets.assign(n + 1, 0);
+      for (std::uint32_t j : mNbr) ++mRevOffsets[j + 1];
+      for (std::size_t i = 0; i < n; ++i) mRevOffsets[i + 1] += mRevOffsets[i];
+      mRevPair.resize(mNbr.size());
+      std::vector<std::uint32_t> fill(mRevOffsets.begin(), mRevOffsets.end() - 1);
+      for (std::size_t k = 0; k < mNbr.size(); ++k) mRevPair[fill[mNbr[k]]++] = static_cast<std::uint32_t>(k);
+      mPairF.resize(mNbr.size());
+      mPairTi.resize(mNbr.size());
+      mPairTj.resize(mNbr.size());
+      mPairActive.resize(mNbr.size());
+    } else {
+      std::vector<std::uint32_t>().swap(mRevOffsets);
+      std::vector<std::uint32_t>().swap(mRevPair);
+      std::vector<Vec3>().swap(mPairF);
+      std::vector<Vec3>().swap(mPairTi);
+      std::vector<Vec3>().swap(mPairTj);
+      std::vector<std::uint8_t>().swap(mPairActive);
+    }
+    // Wall lists: particles within reach of each wall, ascending index.
+    mWalls.resize(inWalls.size());
+    mWallPending.resize(inWalls.size());
+    for (std::size_t w = 0; w < inWalls.size(); ++w) {
+      WallList& list = mWalls[w];
+      list.particles.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (wall_distance(inWalls[w], pos[i]) < rad[i] + extra) list.particles.push_back(static_cast<std::uint32_t>(i));
+      }
+      if constexpr (cHasState) {
+        list.states.assign(list.particles.size(), State{});
+        auto& pend = mWallPending[w];
+        std::size_t q = 0;
+        for (std::size_t e = 0; e < list.particles.size() && q < pend.size(); ++e) {
+          while (q < pend.size() && pend[q].first < list.particles[e]) ++q;
+          if (q < pend.size() && pend[q].first == list.particles[e]) list.states[e] = pend[q++].second;
+        }
+      }
+      mWallPending[w].clear();
+    }
+  }
+
+  ForceStats compute(ParticleStore& ioP, std::span<const WallRuntime> inWalls, const Vec3& inGravity, double inDt,
+                     int inThreads) override {
+    const std::size_t n = ioP.size();
+    const auto pos = ioP.positions();
+    const auto vel = std::as_const(ioP).velocities();
+    const auto omg = std::as_const(ioP).angular_velocities();
+    const auto rad = ioP.radii();
+    const auto invm = ioP.inverse_masses();
+    const auto invi = ioP.inverse_inertias();
+    const auto mass = ioP.masses();
+    const auto type = ioP.types();
+    auto force = ioP.forces();
+    auto torque = ioP.torques();
+    double max_ratio = 0.0;
+    std::size_t contacts = 0;
+
+    auto eval_pair = [&](std::size_t i, std::uint32_t j, State& s, typename Law::Result& out, double& ioRatio) -> bool {
+      const Vec3 d = pos[j] - pos[i];
+      const double r2 = norm2(d);
+      const double ri = rad[i], rj = rad[j];
+      const double rs = ri + rj;
+      const Params& prm = mPairParams[type[i] * mTypes + type[j]];
+      double reach = rs;
+      if constexpr (cHasAdhesion) reach += Law::range_m(prm, ri * rj / rs);
+      if (r2 >= reach * reach) {
+        if constexpr (cHasState) {
+          if (s.live()) s.reset();
+        }
+        return false;
+      }
+      const double r = std::sqrt(r2);
+      const Vec3 nrm = (1.0 / r) * d;
+      contact::PairGeometry g;
+      g.overlap_m = rs - r;
+      const Vec3 vr = vel[i] - vel[j] + cross(ri * omg[i] + rj * omg[j], nrm);
+      const double vn = dot(vr, nrm);
+      g.overlap_rate_m_s = vn;
+      g.n = nrm;
+      g.vt_m_s = vr - vn * nrm;
+      g.w_rel_rad_s = omg[i] - omg[j];
+      g.r_eff_m = ri * rj / rs;
+      g.m_eff_kg = 1.0 / (invm[i] + invm[j]);
+      g.inv_inertia_i = invi[i];
+      g.inv_inertia_j = invi[j];
+      g.mass_i = mass[i];
+      g.mass_j = mass[j];
+      g.radius_i = ri;
+      g.radius_j = rj;
+      g.dt_s = inDt;
+      out = Law::evaluate(prm, g, s);
+      if (out.active) ioRatio = std::max(ioRatio, g.overlap_m / std::min(ri, rj));
+      return out.active;
+    };
+
+    if (!mThreadedBuffers || inThreads <= 1) {
+      for (std::size_t i = 0; i < n; ++i) {
+        force[i] = mass[i] * inGravity;
+        torque[i] = {};
+      }
+      State dummy{};
+      for (std::size_t i = 0; i < n; ++i) {
+        Vec3 fi = force[i], ti = torque[i];
+        for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
+          const std::uint32_t j = mNbr[k];
+          typename Law::Result res;
+          State& s = state_ref(k, dummy);
+          if (!eval_pair(i, j, s, res, max_ratio)) continue;
+          ++contacts;
+          fi += res.force_i;
+          ti += res.torque_i;
+          force[j] -= res.force_i;
+          torque[j] += res.torque_j;
+        }
+        force[i] = fi;
+        torque[i] = ti;
+      }
+    } else {
+#pragma omp parallel num_threads(inThreads) reduction(max : max_ratio) reduction(+ : contacts)
+      {
+        State dummy{};
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+          for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
+            typename Law::Result res;
+            const bool on = eval_pair(i, mNbr[k], state_ref(k, dummy), res, max_ratio);
+            mPairActive[k] = on ? 1 : 0;
+            if (on) {
+              ++contacts;
+              mPairF[k] = res.force_i;
+              mPairTi[k] = res.torque_i;
+              mPairTj[k] = res.torque_j;
+            }
+          }
+        }
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+          Vec3 fi = mass[i] * inGravity, ti{};
+          for (std::uint32_t r = mRevOffsets[i]; r < mRevOffsets[i + 1]; ++r) {
+            const std::uint32_t k = mRevPair[r];
+            if (!mPairActive[k]) continue;
+            fi -= mPairF[k];
+            ti += mPairTj[k];
+          }
+          for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
+            if (!mPairActive[k]) continue;
+            fi += mPairF[k];
+            ti += mPairTi[k];
+          }
+          force[i] = fi;
+          torque[i] = ti;
+        }
+      }
+    }
+    ForceStats st;
+    st.pair_contacts = contacts;
+    st.max_overlap_ratio = max_ratio;
+    // Walls, in configuration order; one wall never holds a particle twice, so no races.
+    for (std::size_t w = 0; w < inWalls.size() && w < mWalls.size(); ++w) {
+      const WallRuntime& wall = inWalls[w];
+      WallList& list = mWalls[w];
+      const std::size_t ne = list.particles.size();
+      double wmax = 0.0;
+      std::size_t wcount = 0;
+#pragma omp parallel for num_threads(inThreads) schedule(static) reduction(max : wmax) reduction(+ : wcount) if (inThreads > 1)
+      for (std::size_t e = 0; e < ne; ++e) {
+        const std::uint32_t i = list.particles[e];
+        State dummy{};
+        State& s = wall_state_ref(list, e, dummy);
+        Vec3 nrm;
+        const double dist = wall_distance(wall, pos[i], &nrm);
+        const double ri = rad[i];
+        const Params& prm = mWallParams[type[i] * mWallMaterials + wall.material];
+        double reach = ri;
+        if constexpr (cHasAdhesion) reach += Law::range_m(prm, ri);
+        if (!(dist < reach)) {
+          if constexpr (cHasState) {
+            if (s.live()) s.reset();
+          }
+          continue;
+        }
+        contact::PairGeometry g;
+        g.overlap_m = ri - dist;
+        const Vec3 vr = vel[i] - wall.velocity_m_s + cross(ri * omg[i], nrm);
+        const double vn = dot(vr, nrm);
+        g.overlap_rate_m_s = vn;
+        g.n = nrm;
+        g.vt_m_s = vr - vn * nrm;
+        g.w_rel_rad_s = omg[i];
+        g.r_eff_m = ri;      // R* = r for a flat wall (peers/README)
+        g.m_eff_kg = mass[i];
+        g.inv_inertia_i = invi[i];
+        g.mass_i = mass[i];
+        g.radius_i = ri;
+        g.dt_s = inDt;
+        const auto res = Law::evaluate(prm, g, s);
+        if (!res.active) continue;
+        ++wcount;
+        wmax = std::max(wmax, g.overlap_m / ri);
+        force[i] += res.force_i;
+        torque[i] += res.torque_i;
+      }
+      st.wall_contacts += wcount;
+      st.max_overlap_ratio = std::max(st.max_overlap_ratio, wmax);
+    }
+    return st;
+  }
+
+  std::vector<ContactRecord> contacts(const ParticleStore& inP) const override {
+    std::vector<ContactRecord> out;
+    if constexpr (cHasState) {
+      const auto ids = inP.ids();
+      auto fill = [](ContactRecord& r, const State& s) {
+        if constexpr (requires { s.tangential.spring_m; }) r.tangential_m = s.tangential.spring_m;
+        if constexpr (requires { s.rolling.torque_n_m; }) r.rolling_n_m = s.rolling.torque_n_m;
+        if constexpr (requires { s.adhesion.bonded; }) r.adhesive = s.adhesion.bonded;
+      };
+      for (std::size_t i = 0; i + 1 < mOffsets.size(); ++i) {
+        for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
+          if (!mState[k].live()) continue;
+          ContactRecord r;
+          r.id_i = ids[i];
+          r.id_j = ids[mNbr[k]];
+          State s = mState[k];
+          if (r.id_i > r.id_j) {  // canonical: smaller id first
+            std::swap(r.id_i, r.id_j);
+            s.flip();
+          }
+          fill(r, s);
+          out.push_back(r);
+        }
+      }
+      for (std::size_t w = 0; w < mWalls.size(); ++w) {
+        for (std::size_t e = 0; e < mWalls[w].particles.size(); ++e) {
+          if (!mWalls[w].states[e].live()) continue;
+          ContactRecord r;
+          r.id_i = ids[mWalls[w].particles[e]];
+          r.wall = static_cast<std::int32_t>(w);
+          fill(r, mWalls[w].states[e]);
+          out.push_back(r);
+        }
+      }
+      std::sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {
+        return a.wall != b.wall ? a.wall < b.wall : (a.id_i != b.id_i ? a.id_i < b.id_i : a.id_j < b.id_j);
+      });
+    }
+    (void)inP;
+    return out;
+  }
+
+  void restore(const ParticleStore& inP, const std::vector<ContactRecord>& inRecords) override {
+    mPending.clear();
+    for (auto& w : mWallPending) w.clear();
+    if constexpr (cHasState) {
+      const auto ids = inP.ids();
+      std::vector<std::pair<std::int64_t, std::uint32_t>> index(ids.size());
+      for (std::size_t i = 0; i < ids.size(); ++i) index[i] = {ids[i], static_cast<std::uint32_t>(i)};
+      std::sort(index.begin(), index.end());
+      auto find = [&](std::int64_t id) -> std::int64_t {
+        auto it = std::lower_bound(index.begin(), index.end(), std::make_pair(id, std::uint32_t{0}));
+        return (it != index.end() && it->first == id) ? static_cast<std::int64_t>(it->second) : -1;
+      };
+      auto make = [](const ContactRecord& r) {
+        State s{};
+        if constexpr (requires { s.tangential.spring_m; }) s.tangential.spring_m = r.tangential_m;
+        if constexpr (requires { s.rolling.torque_n_m; }) s.rolling.torque_n_m = r.rolling_n_m;
+        if constexpr (requires { s.adhesion.bonded; }) s.adhesion.bonded = r.adhesive;
+        return s;
+      };
+      for (const auto& r : inRecords) {
+        const std::int64_t i = find(r.id_i);
+        if (i < 0) continue;
+        if (r.wall >= 0) {
+          if (static_cast<std::size_t>(r.wall) >= mWallPending.size()) mWallPending.resize(static_cast<std::size_t>(r.wall) + 1);
+          mWallPending[static_cast<std::size_t>(r.wall)].push_back({static_cast<std::uint32_t>(i), make(r)});
+          continue;
+        }
+        const std::int64_t j = find(r.id_j);
+        if (j < 0) continue;
+        Pending p{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), make(r)};
+        if (p.i > p.j) {
+          std::swap(p.i, p.j);
+          p.s.flip();
+        }
+        mPending.push_back(p);
+      }
+      std::sort(mPending.begin(), mPending.end(), [](const Pending& a, const Pending& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+      for (auto& w : mWallPending) std::sort(w.begin(), w.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    mRestored = true;
+    mOffsets.clear();
+    mNbr.clear();
+    mState.clear();
+    for (auto& w : mWalls) w = {};
+  }
+
+  std::size_t memory_bytes() const override {
+    std::size_t b = (mOffsets.capacity() + mNbr.capacity() + mRevOffsets.capacity() + mRevPair.capacity()) * sizeof(std::uint32_t);
+    if constexpr (cHasState) b += mState.capacity() * sizeof(State);
+    b += (mPairF.capacity() + mPairTi.capacity() + mPairTj.capacity()) * sizeof(Vec3) + mPairActive.capacity();
+    for (const auto& w : mWalls) b += w.particles.capacity() * sizeof(std::uint32_t) + w.states.capacity() * sizeof(State);
+    return b + mGrid.memory_bytes();
+  }
+
+ private:
+  struct WallList {
+    std::vector<std::uint32_t> particles;
+    std::vector<State> states;
+  };
+
+  State& state_ref(std::uint32_t inK, State& ioDummy) noexcept {
+    if constexpr (cHasState) {
+      return mState[inK];
+    } else {
+      return ioDummy;
+    }
+  }
+  static State& wall_state_ref(WallList& ioL, std::size_t inE, State& ioDummy) noexcept {
+    if constexpr (cHasState) {
+      return ioL.states[inE];
+    } else {
+      return ioDummy;
+    }
+  }
+
+  /// Distance from the particle centre to the wall surface (inside the container > 0) and the
+  /// unit normal from the particle towards the wall.
+  static double wall_distance(const WallRuntime& inW, const Vec3& inX, Vec3* outN = nullptr) noexcept {
+    if (inW.kind == WallSpec::Kind::plane) {
+      if (outN) *outN = -inW.normal;
+      return dot(inX - inW.point, inW.normal);
+    }
+    const double dx = inX.x - inW.point.x, dy = inX.y - inW.point.y;
+    const double rho = std::sqrt(dx * dx + dy * dy);
+    if (outN) *outN = rho > 0.0 ? Vec3{dx / rho, dy / rho, 0.0} : Vec3{1.0, 0.0, 0.0};
+    return inW.radius_m - rho;
+  }
+
+  static Box container_box(std::span<const WallRuntime> inWalls, double inMargin) noexcept {
+    Box b;
+    for (const auto& w : inWalls) {
+      if (w.kind == WallSpec::Kind::cylinder_inner) {
+        b.lo.x = std::max(b.lo.x, w.point.x - w.radius_m - inMargin);
+        b.hi.x = std::min(b.hi.x, w.point.x + w.radius_m + inMargin);
+        b.lo.y = std::max(b.lo.y, w.point.y - w.radius_m - inMargin);
+        b.hi.y = std::min(b.hi.y, w.point.y + w.radius_m + inMargin);
+      } else if (w.normal.x == 0.0 && w.normal.y == 0.0) {
+        if (w.normal.z > 0.0) b.lo.z = std::max(b.lo.z, w.point.z - inMargin);
+        if (w.normal.z < 0.0) b.hi.z = std::min(b.hi.z, w.point.z + inMargin);
+      }
+    }
+    if (b.lo.x > b.hi.x) std::swap(b.lo.x, b.hi.x);
+    if (b.lo.y > b.hi.y) std::swap(b.lo.y, b.hi.y);
+    if (b.lo.z > b.hi.z) std::swap(b.lo.z, b.hi.z);
+    return b;
+  }
+
+  /// Moves the live history of the current lists into the pending lists (sorted by (i, j)).
+  void collect_pending() {
+    if (mRestored) {  // a checkpoint's history waits for the first rebuild
+      mRestored = false;
+      return;
+    }
+    mPending.clear();
+    if constexpr (cHasState) {
+      for (std::size_t i = 0; i + 1 < mOffsets.size(); ++i) {
+        for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
+          if (mState[k].live()) mPending.push_back({static_cast<std::uint32_t>(i), mNbr[k], mState[k]});
+        }
+      }
+      mWallPending.resize(mWalls.size());
+      for (std::size_t w = 0; w < mWalls.size(); ++w) {
+        mWallPending[w].clear();
+        for (std::size_t e = 0; e < mWalls[w].particles.size(); ++e) {
+          if (mWalls[w].states[e].live()) mWallPending[w].push_back({mWalls[w].particles[e], mWalls[w].states[e]});
+        }
+      }
+    }
+  }
+
+  std::size_t mTypes = 1, mWallMaterials = 1;
+  std::vector<Params> mPairParams, mWallParams;
+  CellGrid mGrid;
+  std::vector<std::uint32_t> mOffsets, mNbr;
+  std::vector<State> mState;
+  bool mThreadedBuffers = false;
+  std::vector<std::uint32_t> mRevOffsets, mRevPair;
+  std::vector<Vec3> mPairF, mPairTi, mPairTj;
+  std::vector<std::uint8_t> mPairActive;
+  std::vector<WallList> mWalls;
+  std::vector<Pending> mPending;
+  std::vector<std::vector<std::pair<std::uint32_t, State>>> mWallPending;
+  bool mRestored = false;
+};
+
+}  // namespace rigtwin::sim::detail

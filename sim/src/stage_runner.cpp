@@ -1,0 +1,277 @@
+// The stage runner and the bed measurements (see build.hpp).
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <unordered_map>
+
+#include "rigtwin/model/error.hpp"
+#include "rigtwin/sim/build.hpp"
+#include "rigtwin/sim/output.hpp"
+
+namespace rigtwin::sim {
+namespace {
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// The stage's motion law with its times moved from "after the stage start" to absolute time.
+ContainerMotion shifted(const ContainerMotion& m, double t0) {
+  ContainerMotion out = m;
+  for (AxisMotion& a : out.axes) {
+    if (auto* s = std::get_if<SineMotion>(&a)) s->start_s += t0;
+    if (auto* o = std::get_if<OneMinusCosMotion>(&a)) o->start_s += t0;
+    if (auto* q = std::get_if<SampledMotion>(&a)) {
+      for (double& t : q->times_s) t += t0;
+    }
+  }
+  return out;
+}
+
+Vec3 wall_displacement(const Simulation& sim, std::string_view name) {
+  for (const WallState& w : sim.walls()) {
+    if (w.spec.name == name) return w.displacement_m;
+  }
+  return {};
+}
+
+double peer_phi(const Simulation& sim, const SceneSpec& s, double dmean) {
+  const SphereArrays a = sphere_arrays(sim.particles());
+  const double floor = s.container.floor_z_m + wall_displacement(sim, "floor").z;
+  const double d = s.measure.peer_diameter_m > 0.0 ? s.measure.peer_diameter_m : dmean;
+  return peer_packing_fraction(a.span(), 0.5 * s.container.diameter_m, floor, d).packing_fraction;
+}
+
+std::array<std::array<double, 2>, 3> dump_box(const SceneSpec& s, const ParticleStore& p) {
+  const double rc = 0.5 * s.container.diameter_m;
+  const double pad = 2.0 * p.max_radius();
+  double ztop = s.container.floor_z_m + s.container.height_m;
+  for (const Vec3& x : p.positions()) ztop = std::max(ztop, x.z + pad);
+  return {{{-rc - pad, rc + pad}, {-rc - pad, rc + pad}, {s.container.floor_z_m - pad, ztop}}};
+}
+
+std::string frame_name(const char* stem, std::int64_t step, const char* ext) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%s_%09lld.%s", stem, static_cast<long long>(step), ext);
+  return b;
+}
+
+}  // namespace
+
+Measurements measure_bed(const Simulation& sim, const SceneSpec& s, double dmean) {
+  Measurements m;
+  const SphereArrays a = sphere_arrays(sim.particles());
+  if (a.r.empty()) return m;
+  const Vec3 side = wall_displacement(sim, "side");
+  const double floor = s.container.floor_z_m + wall_displacement(sim, "floor").z;
+  const double rc = 0.5 * s.container.diameter_m;
+  const double thick = s.measure.slab_thickness_m > 0.0 ? s.measure.slab_thickness_m : 3.0 * dmean;
+  const double margin = s.measure.wall_margin_m > 0.0 ? s.measure.wall_margin_m : 3.0 * dmean;
+  const double d_peer = s.measure.peer_diameter_m > 0.0 ? s.measure.peer_diameter_m : dmean;
+  const PeerRegionResult peer = peer_packing_fraction(a.span(), rc, floor, d_peer);
+  m.surface_z_m = peer.surface_z_m;
+  if (s.measure.peer_region) m.peer = peer;
+  std::vector<SlabSpec> slabs;
+  for (const double h : s.measure.slab_heights_m) slabs.push_back({h, thick});
+  if (!slabs.empty() && rc - margin > 0.0) {
+    m.slabs = slab_packing_fractions(a.span(), slabs, floor, rc - margin, side.x, side.y);
+    for (const SlabResult& r : m.slabs) m.slab_below_surface.push_back(r.region.z_hi_m <= peer.surface_z_m);
+  }
+  if (s.measure.bulk_eq8) {
+    BedHeightProbe probe{rc, floor, s.measure.probe_radius_m > 0.0 ? s.measure.probe_radius_m : dmean, 10, 0.0,
+                         side.x, side.y};
+    if (probe.probe_radius_m < rc) m.bulk = bulk_density_eq8(a.span(), sim.particles().masses(), probe);
+  }
+  // Coordination from the engine's live contacts (pairs only; walls excluded).
+  const auto contacts = sim.contacts();
+  std::unordered_map<std::int64_t, std::uint32_t> index;
+  const auto ids = sim.particles().ids();
+  for (std::size_t i = 0; i < ids.size(); ++i) index.emplace(ids[i], static_cast<std::uint32_t>(i));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (const ContactRecord& c : contacts) {
+    if (c.id_j < 0 || c.wall >= 0) continue;
+    pairs.emplace_back(index.at(c.id_i), index.at(c.id_j));
+  }
+  m.coordination_number = coordination_number(pairs, ids.size());
+  if (peer.region.z_hi_m > peer.region.z_lo_m) {
+    m.coordination_number_interior = coordination_number_in_region(a.span(), pairs, peer.region);
+  }
+  return m;
+}
+
+RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  BuiltScene b = build_scene(s);
+  if (opts.threads > 0) b.config.threads = opts.threads;
+  RunReport rep;
+  rep.scene_name = s.name;
+  rep.notes = b.notes;
+  for (const std::string& n : b.notes) spdlog::info("{}", n);
+  const bool write = !opts.out_dir.empty();
+  std::optional<CsvSeriesWriter> series;
+  std::optional<DumpWriter> dump;
+  if (write) {
+    std::error_code ec;
+    std::filesystem::create_directories(opts.out_dir, ec);
+    if (ec) throw InputError(opts.out_dir.string(), "cannot create the output folder: " + ec.message());
+    if (s.output.series_csv) {
+      series.emplace(opts.out_dir / "series.csv",
+                     std::vector<std::string>{"t_s", "stage", "kinetic_energy_j", "rotational_energy_j", "pair_contacts",
+                                              "wall_contacts", "coordination_number", "max_overlap_over_radius",
+                                              "packing_fraction_peer", "container_dx_m", "container_dy_m", "container_dz_m"});
+      rep.files.push_back(opts.out_dir / "series.csv");
+    }
+    if (s.output.dump) {
+      dump.emplace(opts.out_dir / "dump.lammpstrj");
+      rep.files.push_back(opts.out_dir / "dump.lammpstrj");
+    }
+  }
+
+  std::optional<Simulation> sim;
+  const std::int64_t step_start = b.restart ? b.restart->step : 0;
+  double next_series = -1.0, next_dump = -1.0, next_vtk = -1.0;
+  for (std::size_t k = 0; k < s.stages.size(); ++k) {
+    const StageSpec& st = s.stages[k];
+    const double t0 = sim ? sim->time_s() : (b.restart ? b.restart->time_s : 0.0);
+    EngineConfig cfg = b.config;
+    cfg.motion = st.kind == StageSpec::Kind::vibrate ? shifted(st.motion, t0) : ContainerMotion{};
+    if (!sim) {
+      if (b.restart) {
+        sim.emplace(resume(*b.restart, cfg, s.insertion.zero_velocities || st.zero_velocities));
+      } else {
+        ParticleStore p = std::move(b.particles);
+        if (st.zero_velocities) {
+          for (Vec3& v : p.velocities()) v = {};
+          for (Vec3& w : p.angular_velocities()) w = {};
+        }
+        sim.emplace(std::move(cfg), std::move(p));
+      }
+      rep.dt_s = sim->dt_s();
+      rep.dt_reason = sim->dt_reason();
+      rep.physics = sim->physics_terms();
+      spdlog::info("time step {} s: {}", rep.dt_s, rep.dt_reason);
+      for (const PhysicsTerm& t : rep.physics) {
+        spdlog::info("{} = {} ({}): {}", t.name, t.model, t.active ? "active" : "skipped", t.reason);
+      }
+      next_series = next_dump = next_vtk = sim->time_s();
+    } else {
+      // A new motion law: continue from the current state (contact history kept unless the
+      // stage starts from positions only).
+      const Checkpoint c = make_checkpoint(*sim, s.name, s.stages[k - 1].name);
+      sim.emplace(resume(c, std::move(cfg), st.zero_velocities));
+    }
+    const double dt = sim->dt_s();
+    const auto check_steps = std::max<std::int64_t>(1, std::llround(st.check_interval_s / dt));
+    const auto max_steps = std::max<std::int64_t>(1, std::llround(st.max_time_s / dt));
+    const auto min_steps = std::llround(st.min_time_s / dt);
+    StageReport sr;
+    sr.name = st.name;
+    sr.kind = std::string(to_string(st.kind));
+    sr.start_time_s = sim->time_s();
+    sr.stop_reason = "max_time_s " + fmt(st.max_time_s) + " s reached";
+    const double period = st.cycles > 0.0 ? st.max_time_s / st.cycles : 0.0;
+    std::vector<std::pair<double, double>> phi_history;
+    std::int64_t done = 0;
+    spdlog::info("stage {} '{}' ({}): up to {} steps", k, st.name, sr.kind, max_steps);
+    while (done < max_steps) {
+      const std::int64_t n = std::min(check_steps, max_steps - done);
+      sim->step(n);
+      done += n;
+      const double t = sim->time_s();
+      const KineticEnergy ke = sim->kinetic_energy();
+      const bool want_phi = (series && t >= next_series) || (st.density_tolerance > 0.0);
+      const double phi = want_phi ? peer_phi(*sim, s, b.mean_diameter_m) : std::numeric_limits<double>::quiet_NaN();
+      if (series && t >= next_series - 0.5 * dt) {
+        const Vec3 d = sim->config().motion.displacement(t);
+        const double np = static_cast<double>(sim->particles().size());
+        series->row({t, static_cast<double>(k), ke.total_j(), ke.rotational_j, static_cast<double>(sim->contact_count()),
+                     static_cast<double>(sim->wall_contact_count()),
+                     np > 0 ? 2.0 * static_cast<double>(sim->contact_count()) / np : 0.0, sim->max_overlap_ratio(), phi,
+                     d.x, d.y, d.z});
+        next_series = t + s.output.series_interval_s;
+      }
+      if (dump && s.output.dump_interval_s > 0.0 && t >= next_dump - 0.5 * dt) {
+        dump->write(make_dump_frame(sim->particles(), sim->step_count(), dump_box(s, sim->particles())));
+        next_dump = t + s.output.dump_interval_s;
+      }
+      if (write && s.output.vtk && s.output.vtk_interval_s > 0.0 && t >= next_vtk - 0.5 * dt) {
+        const auto p = opts.out_dir / frame_name("particles", sim->step_count(), "vtk");
+        write_vtk_particles(p, sim->particles(), t);
+        next_vtk = t + s.output.vtk_interval_s;
+      }
+      if (done < min_steps) continue;
+      if (st.kind == StageSpec::Kind::settle && st.kinetic_energy_below_j > 0.0 && ke.total_j() < st.kinetic_energy_below_j) {
+        sr.stop_reason = "kinetic energy " + fmt(ke.total_j()) + " J < " + fmt(st.kinetic_energy_below_j) + " J";
+        break;
+      }
+      if (st.kind == StageSpec::Kind::vibrate && st.density_tolerance > 0.0 && std::isfinite(phi)) {
+        phi_history.emplace_back(t, phi);
+        const double window = st.density_window_cycles * period;
+        const double tw = t - window;
+        if (tw >= sr.start_time_s) {
+          // Value one window ago (latest sample at or before tw).
+          auto it = std::upper_bound(phi_history.begin(), phi_history.end(), std::make_pair(tw, std::numeric_limits<double>::infinity()));
+          if (it != phi_history.begin()) {
+            const double before = std::prev(it)->second;
+            if (std::abs(phi - before) < st.density_tolerance) {
+              sr.stop_reason = "packing fraction changed by " + fmt(std::abs(phi - before)) + " < " +
+                               fmt(st.density_tolerance) + " over " + fmt(st.density_window_cycles) + " cycles";
+              break;
+            }
+          }
+        }
+      }
+    }
+    sr.steps = done;
+    sr.end_time_s = sim->time_s();
+    sr.kinetic_energy_j = sim->kinetic_energy().total_j();
+    sr.packing_fraction = peer_phi(*sim, s, b.mean_diameter_m);
+    spdlog::info("stage {} '{}' ended at t = {} s after {} steps: {}", k, st.name, sr.end_time_s, done, sr.stop_reason);
+    if (write && !st.checkpoint.empty()) {
+      const auto path = opts.out_dir / st.checkpoint;
+      write_checkpoint(path, make_checkpoint(*sim, s.name, st.name));
+      rep.files.push_back(path);
+    }
+    rep.stages.push_back(sr);
+  }
+
+  rep.measurements = measure_bed(*sim, s, b.mean_diameter_m);
+  if (write) {
+    if (dump) dump->write(make_dump_frame(sim->particles(), sim->step_count(), dump_box(s, sim->particles())));
+    if (s.output.vtk) {
+      write_vtk_particles(opts.out_dir / "particles_final.vtk", sim->particles(), sim->time_s());
+      const Vec3 d = wall_displacement(*sim, "side");
+      write_vtk_container(opts.out_dir / "container_final.vtk",
+                          ContainerShape{0.5 * s.container.diameter_m, s.container.floor_z_m, s.container.height_m,
+                                         s.container.lid, d, 72});
+      rep.files.push_back(opts.out_dir / "particles_final.vtk");
+      rep.files.push_back(opts.out_dir / "container_final.vtk");
+    }
+    if (s.output.final_state_csv) {
+      write_particle_state_csv(opts.out_dir / "particles_final.csv", sim->particles());
+      rep.files.push_back(opts.out_dir / "particles_final.csv");
+    }
+  }
+  rep.particles = sim->particles().size();
+  rep.steps = sim->step_count() - step_start;
+  rep.simulated_time_s = sim->time_s() - (b.restart ? b.restart->time_s : 0.0);
+  rep.threads = sim->threads();
+  rep.kinetic_energy_j = sim->kinetic_energy().total_j();
+  rep.max_overlap_over_radius = sim->max_overlap_ratio();
+  rep.particles_lost = sim->particles_lost();
+  rep.memory_bytes = sim->memory_bytes();
+  rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  rep.particle_steps_per_s = rep.wall_time_s > 0.0
+                                 ? static_cast<double>(rep.particles) * static_cast<double>(rep.steps) / rep.wall_time_s
+                                 : 0.0;
+  return rep;
+}
+
+}  // namespace rigtwin::sim

@@ -2,24 +2,36 @@
 #include "db_cli.hpp"
 
 #include <sqlite3.h>
-#include <unistd.h>
 
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::app {
 
+namespace {
+
+/// The schema checks name the file; on the command line they belong to --db.
+db::Connection open_as_flag(const std::string& file, db::OpenMode mode) {
+  try {
+    return db::open_database(file, mode);
+  } catch (const InputError& e) {
+    if (e.where() == file) throw InputError("--db", e.what());
+    throw;
+  }
+}
+
+}  // namespace
+
 db::Connection open_db_for_write(const std::string& file) {
-  return db::open_database(file, db::OpenMode::read_write_create);
+  return open_as_flag(file, db::OpenMode::read_write_create);
 }
 
 db::Connection open_db_for_read(const std::string& file) {
-  const bool writable = ::access(file.c_str(), W_OK) == 0;
   try {
-    return db::open_database(file, writable ? db::OpenMode::read_write : db::OpenMode::read_only);
+    return open_as_flag(file, db::OpenMode::read_write);
   } catch (const db::Error& e) {
     if (e.primary_code() != SQLITE_READONLY) throw;
-    return db::open_database(file, db::OpenMode::read_only);
+    return open_as_flag(file, db::OpenMode::read_only);
   }
 }
 

@@ -68,6 +68,7 @@ svg::Chart density_chart(const DensitySweep& sweep, XOf x_of, bool connect_exper
     exp.colour = svg::palette_colour(i);
     exp.marker = svg::palette_marker(i);
     exp.connect = connect_experiments;
+    exp.legend_rank = static_cast<int>(2 * i);
     exp.points = density_points(a.amplitude_m, a.experiments, x_at, "experiment, Eq. 8");
     svg::Series sim;
     sim.kind = svg::SeriesKind::line;
@@ -75,6 +76,7 @@ svg::Chart density_chart(const DensitySweep& sweep, XOf x_of, bool connect_exper
     sim.colour = exp.colour;
     sim.marker = exp.marker;
     sim.dashed = dashed_twin;
+    sim.legend_rank = static_cast<int>(2 * i + 1);
     sim.points = density_points(a.amplitude_m, a.simulations, x_at, "twin");
     for (auto& p : sim.points) p.y_err = 0.0;  // the line carries no error bars
     c.series.push_back(std::move(sim));
@@ -172,6 +174,7 @@ std::optional<Figure> density_gamma_figure(const DensitySweep& sweep) {
     mark.colour = "#1d2330";
     mark.marker = svg::Marker::circle;
     mark.marker_size = 7.0;
+    mark.legend_rank = 1000;
     const std::string at = "Γ = " + format_fixed(s->gamma, 2) + ": ρ = ";
     mark.points = {{s->gamma, s->density_low, 0.0, at + format_fixed(s->density_low, 3) + " at " +
                                                         amplitude_label(s->amplitude_low_m) + " (interpolated)"},

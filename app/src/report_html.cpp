@@ -31,7 +31,8 @@ h1 { font-size: 30px; line-height: 1.15; margin: 0 0 10px; letter-spacing: -.01e
 .meta { display: flex; flex-wrap: wrap; gap: 4px 28px; color: var(--muted); font-size: 13.5px; margin: 0; }
 .meta b { color: var(--ink); font-weight: 600; }
 nav.toc { display: flex; flex-wrap: wrap; gap: 6px 18px; font-size: 13.5px; margin: 0 0 20px; }
-nav.toc a { color: var(--accent); text-decoration: none; }
+a { color: var(--accent); text-decoration: none; }
+a:hover { text-decoration: underline; }
 section { background: #fff; border: 1px solid var(--line); border-radius: 10px; padding: 22px 26px;
   margin: 0 0 22px; }
 h2 { font-size: 20px; margin: 0 0 4px; letter-spacing: -.005em; }
@@ -45,13 +46,14 @@ figcaption { font-size: 13.5px; color: var(--muted); margin-top: 6px; max-width:
 figcaption b { color: var(--ink); }
 .finding { display: block; color: var(--ink); margin-top: 8px; padding: 7px 12px;
   border-left: 3px solid #D55E00; background: #fdf3ec; border-radius: 0 6px 6px 0; }
-.cards { display: grid; grid-template-columns: repeat(auto-fit, minmax(230px, 1fr)); gap: 14px; }
+.cards { display: grid; grid-template-columns: repeat(auto-fit, minmax(200px, 1fr)); gap: 14px; }
 .card { border: 1px solid var(--line); border-radius: 8px; padding: 14px 16px; background: #fff; }
 .card.exp-card { border-top: 4px solid #0072B2; }
 .card.twin-card { border-top: 4px solid #D55E00; }
 .card.plain { border-top: 4px solid #8a929e; }
 .card .k { font-size: 11.5px; text-transform: uppercase; letter-spacing: .07em; color: var(--muted); font-weight: 600; }
-.card .v { font-size: 25px; font-weight: 650; font-variant-numeric: tabular-nums; margin: 2px 0; }
+.card .k span { text-transform: none; letter-spacing: 0; font-weight: 500; }
+.card .v { white-space: nowrap; font-size: 23px; font-weight: 650; font-variant-numeric: tabular-nums; margin: 2px 0; }
 .card .v small { font-size: 15px; font-weight: 500; color: var(--muted); }
 .card .s { font-size: 13.5px; color: var(--ink); }
 .card .s span { color: var(--muted); }
@@ -64,8 +66,8 @@ table { border-collapse: collapse; width: 100%; font-size: 13.5px; font-variant-
   margin: 8px 0 6px; }
 th, td { padding: 6px 10px; text-align: right; border-bottom: 1px solid var(--line); white-space: nowrap; }
 th:first-child, td:first-child { text-align: left; }
-thead th { font-weight: 600; color: var(--muted); font-size: 11.5px; text-transform: uppercase;
-  letter-spacing: .04em; border-bottom: 2px solid #cfd5dd; white-space: normal; vertical-align: bottom; }
+thead th { font-weight: 600; color: var(--muted); font-size: 12.5px; border-bottom: 2px solid #cfd5dd;
+  white-space: normal; vertical-align: bottom; line-height: 1.3; }
 tbody tr:nth-child(even) td { background: #fafbfc; }
 td.na { color: #a3aab5; }
 .pm { color: var(--muted); }
@@ -108,7 +110,7 @@ std::string best_card(const std::optional<BestPoint>& b, const std::string& kind
                       const char* css) {
   std::ostringstream o;
   o << "<div class=\"card " << css << "\"><div class=\"k\">Best " << kind
-    << (sweep.empty() ? "" : " · " + escape(sweep)) << "</div>";
+    << (sweep.empty() ? "" : " · <span>" + escape(sweep) + "</span>") << "</div>";
   if (!b) {
     o << "<div class=\"v\"><small>none yet</small></div><div class=\"s\"><span>no " << kind
       << " points in this sweep</span></div></div>";

@@ -76,9 +76,10 @@ Ticks axis_ticks(const Axis& a, Range r, bool pad) {
   double lo = a.min.value_or(r.lo);
   double hi = a.max.value_or(r.hi);
   if (pad && hi > lo) {
+    // Never pad across zero: a time or Gamma axis starting at 0 must not show negative ticks.
     const double d = 0.03 * (hi - lo);
-    if (!a.min && !(a.include_zero && lo == 0.0)) lo -= d;
-    if (!a.max) hi += d;
+    if (!a.min && !(a.include_zero && lo == 0.0)) lo = lo >= 0.0 ? std::max(0.0, lo - d) : lo - d;
+    if (!a.max) hi = hi <= 0.0 ? std::min(0.0, hi + d) : hi + d;
   }
   Ticks t = nice_ticks(lo, hi);
   // With a fixed bound keep the frame at the bound, ticks inside it.
@@ -272,12 +273,17 @@ Ticks nice_ticks(double lo, double hi, int target_count) {
     hi = 1.0;
   }
   if (hi < lo) std::swap(lo, hi);
-  if (hi == lo) {
+  if (!finite(hi - lo)) {  // |range| beyond double: nothing sensible to tick, keep it printable
+    lo = 0.0;
+    hi = 1.0;
+  }
+  // A range below ~1e-9 of its magnitude would need ticks finer than double resolution.
+  if (hi - lo <= 1e-9 * std::max(std::abs(lo), std::abs(hi))) {
     const double d = lo == 0.0 ? 1.0 : 0.1 * std::abs(lo);
     lo -= d;
     hi += d;
   }
-  target_count = std::max(target_count, 2);
+  target_count = std::clamp(target_count, 2, 50);
   Ticks t;
   // Heckbert-style: round the raw step to 1-2-5, then cover [lo, hi] with whole steps.
   t.step = nice_step((hi - lo) / target_count);
@@ -311,13 +317,16 @@ std::string render_chart(const Chart& c) {
   std::vector<const Series*> drawn;
   for (const Series& s : c.series)
     if (drawable_points(s) > 0) drawn.push_back(&s);
+  std::vector<const Series*> legend = drawn;
+  std::stable_sort(legend.begin(), legend.end(),
+                   [](const Series* a, const Series* b) { return a->legend_rank < b->legend_rank; });
 
   // Legend rows: items flow left to right and wrap at the plot width.
   const double plot_w = std::max(100.0, c.width - cMarginLeft - cMarginRight);
   std::vector<std::pair<double, double>> legend_pos;  // (x, row) per drawn series
   double lx = 0.0;
   double row = 0.0;
-  for (const Series* s : drawn) {
+  for (const Series* s : legend) {
     const double w = 28.0 + 7.0 + static_cast<double>(text_length(s->name)) * cTextCharWidth + 22.0;
     if (lx > 0.0 && lx + w > plot_w) {
       lx = 0.0;
@@ -377,8 +386,8 @@ std::string render_chart(const Chart& c) {
     for (std::size_t i = 0; i < drawn.size(); ++i) {
       const double x = f.left + legend_pos[i].first;
       const double y = 14.0 + legend_pos[i].second * cLegendRowHeight + cLegendRowHeight / 2;
-      legend_swatch(o, *drawn[i], x, y);
-      o << "<text x=\"" << px(x + 35) << "\" y=\"" << px(y + 4.3) << "\">" << escape(drawn[i]->name) << "</text>";
+      legend_swatch(o, *legend[i], x, y);
+      o << "<text x=\"" << px(x + 35) << "\" y=\"" << px(y + 4.3) << "\">" << escape(legend[i]->name) << "</text>";
     }
     o << "</g>\n";
   }

@@ -64,6 +64,7 @@ struct Series {
   bool dashed = false;            ///< line / connecting line dashed
   double marker_size = 4.5;       ///< radius (px)
   std::string line_title;         ///< hover text of the whole line (e.g. a fitted model)
+  int legend_rank = 0;            ///< legend order (stable sort), independent of drawing order
 };
 
 struct Axis {

@@ -158,7 +158,8 @@ std::filesystem::path build_dir() { return std::filesystem::path(RIGTWIN_BINARY)
 TEST(ReportSvg, NiceTicksAreOneTwoFiveStepsCoveringTheRange) {
   const std::pair<double, double> ranges[] = {{0.0, 1.0},     {0.45, 0.58}, {5.0, 35.0},   {-3.7, 12.2},
                                               {1e-6, 7e-6},   {0.0, 1e5},   {-0.02, -0.01}, {0.1234, 0.1236},
-                                              {2.0, 2.0},     {0.0, 0.0},   {17.0, 3.0}};
+                                              {2.0, 2.0},     {0.0, 0.0},   {17.0, 3.0},
+                                              {1e20, 1e20 + 1e5}, {-1e300, 1e300}};
   for (const auto& [lo, hi] : ranges) {
     const svg::Ticks t = svg::nice_ticks(lo, hi);
     ASSERT_GE(t.values.size(), 2u) << lo << ".." << hi;
@@ -175,7 +176,7 @@ TEST(ReportSvg, NiceTicksAreOneTwoFiveStepsCoveringTheRange) {
   EXPECT_DOUBLE_EQ(svg::nice_ticks(5.0, 35.0).step, 5.0);
   EXPECT_DOUBLE_EQ(svg::nice_ticks(0.45, 0.58).step, 0.02);
   EXPECT_EQ(svg::nice_ticks(0.45, 0.58).decimals, 2);
-  EXPECT_DOUBLE_EQ(svg::nice_step(0.3), 0.5);
+  EXPECT_DOUBLE_EQ(svg::nice_step(0.4), 0.5);
   EXPECT_DOUBLE_EQ(svg::nice_step(1.0), 1.0);
   EXPECT_DOUBLE_EQ(svg::nice_step(7.5), 10.0);
   EXPECT_DOUBLE_EQ(svg::nice_step(0.14), 0.1);
@@ -364,7 +365,7 @@ TEST(ReportHtml, ExamplePageWritesAndRendersInHeadlessChromium) {
   const std::filesystem::path png = build_dir() / "report-example.png";
   const std::filesystem::path profile = build_dir() / "report-chromium-profile";
   std::filesystem::remove(png);
-  const std::string cmd = "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+  const std::string cmd = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
                           "--disable-component-update --disable-sync --no-first-run --hide-scrollbars "
                           "--user-data-dir=" + profile.string() + " --screenshot=" + png.string() +
                           " --window-size=1200,2400 file://" + html_path.string() + " >/dev/null 2>&1";

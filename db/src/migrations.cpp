@@ -1,4 +1,5 @@
-// Schema migrations (see schema.hpp and docs/schema.md). Units are in every column name.
+// Schema migrations (declared in schema.hpp; docs/schema.md describes every column). Units are
+// in every column name.
 #include "rigtwin/db/schema.hpp"
 
 #include <array>

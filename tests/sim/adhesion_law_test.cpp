@@ -1,0 +1,142 @@
+// Adhesion laws. JKR (Johnson, Kendall & Roberts 1971): pull-off force 1.5 pi w R*, contact
+// breaking at xi_c = -(3/4)(pi^2 w^2 R*/Y*^2)^{1/3}, hysteresis (no force on approach before
+// touching), zero-load overlap from a0 = (9 pi w R*^2/(2 Y*))^{1/3}. Van der Waals, Eq. 14:
+// F = A_H R*/(6 s^2), s >= D_min, zero beyond the 1 um cut-off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "engine_test_util.hpp"
+#include "rigtwin/sim/contact/adhesion_jkr.hpp"
+#include "rigtwin/sim/contact/adhesion_vdw.hpp"
+#include "rigtwin/sim/contact/composed.hpp"
+#include "rigtwin/sim/contact/hertz_mindlin_restitution.hpp"
+
+namespace rigtwin::sim {
+namespace {
+
+using namespace contact;
+using Jkr = ComposedLaw<HertzMindlinRestitution, NoTangential, NoRolling, JkrAdhesion>;
+using Vdw = ComposedLaw<HertzMindlinRestitution, NoTangential, NoRolling, VdwAdhesion>;
+
+constexpr double cW = 0.2;      // J/m^2 work of adhesion
+constexpr double cYs = 2.747e7; // Y*
+constexpr double cRs = 15e-6;   // R*
+
+PairMaterial material() {
+  PairMaterial m;
+  m.y_star_pa = cYs;
+  m.g_star_pa = 5.6e6;
+  m.restitution = 1.0;
+  m.work_of_adhesion_j_m2 = cW;
+  return m;
+}
+
+PairGeometry at_overlap(double inXi) {
+  PairGeometry g;
+  g.overlap_m = inXi;
+  g.n = {1, 0, 0};
+  g.r_eff_m = cRs;
+  g.m_eff_kg = 1e-10;
+  g.dt_s = 1e-9;
+  return g;
+}
+
+// Normal force (positive repulsive) on the pair.
+double normal_force(const Jkr::Result& r) { return -r.force_i.x; }
+
+TEST(JkrAdhesion, PullOffForceAndBreakingOverlap) {
+  const auto p = Jkr::make_params(material());
+  const double fc = 1.5 * std::numbers::pi * cW * cRs;
+  const double xic = jkr_break_overlap(cRs, cYs, cW);
+  EXPECT_NEAR(xic, -0.75 * std::cbrt(std::numbers::pi * std::numbers::pi * cW * cW * cRs / (cYs * cYs)), 1e-20);
+  Jkr::State s{};
+  // Load, then unload under displacement control down to xi_c: the largest attraction is F_c.
+  double fmin = 0.0;
+  const double xi0 = 50.0 * std::abs(xic);
+  int steps = 200000;
+  for (int k = 0; k <= steps; ++k) {
+    const double xi = xi0 - (xi0 - 1.001 * xic) * k / steps;
+    const auto r = Jkr::evaluate(p, at_overlap(xi), s);
+    if (xi > xic) {
+      ASSERT_TRUE(r.active) << "JKR contact must survive to xi_c; broke at " << xi;
+      fmin = std::min(fmin, normal_force(r));
+    }
+  }
+  EXPECT_NEAR(-fmin / fc, 1.0, 0.01);
+  // Past xi_c the contact has broken...
+  EXPECT_FALSE(Jkr::evaluate(p, at_overlap(0.5 * xic), s).active) << "hysteresis: no force when approaching";
+  // ...and forms again only at touching.
+  EXPECT_TRUE(Jkr::evaluate(p, at_overlap(1e-12), s).active);
+  EXPECT_TRUE(Jkr::evaluate(p, at_overlap(0.5 * xic), s).active);
+}
+
+TEST(JkrAdhesion, ZeroLoadOverlapInEngine) {
+  // Two spheres released touching: they pull in and settle where F_JKR = 0, a = a0.
+  MaterialProps m = test::peer_material(0.3, 0.0, 0.0);
+  m.surface_energy_j_m2 = 0.5 * cW;
+  const double r = 2.0 * cRs;
+  EngineConfig cfg = test::bare_config(m, 2e-9);
+  cfg.model.adhesion = AdhesionModel::jkr;
+  ParticleStore st;
+  st.add(test::sphere(1, {-r, 0, 0}, {}, r));
+  st.add(test::sphere(2, {r - 1e-12, 0, 0}, {}, r));
+  Simulation sim(cfg, std::move(st));
+  sim.step(100000);
+  const auto x = sim.particles().positions();
+  const double xi = 2.0 * r - norm(x[1] - x[0]);
+  const double ys = test::y_star();
+  const double a0 = std::cbrt(9.0 * std::numbers::pi * cW * cRs * cRs / (2.0 * ys));
+  const double xi0 = a0 * a0 / cRs - std::sqrt(2.0 * std::numbers::pi * cW * a0 / ys);
+  EXPECT_NEAR(xi / xi0, 1.0, 0.01);
+}
+
+TEST(VdwAdhesion, HamakerForceLawAndCutoff) {
+  const auto p = Vdw::make_params(material());
+  const double dmin = 0.165e-9;
+  const double ah = 24.0 * std::numbers::pi * dmin * dmin * 0.5 * cW;
+  Vdw::State s{};
+  for (double gap : {1e-9, 1e-8, 1e-7, 0.99e-6}) {
+    const auto r = Vdw::evaluate(p, at_overlap(-gap), s);
+    ASSERT_TRUE(r.active);
+    EXPECT_NEAR(r.force_i.x / (ah * cRs / (6.0 * gap * gap)), 1.0, 1e-12) << "gap " << gap;  // attractive: +x on i
+  }
+  EXPECT_FALSE(Vdw::evaluate(p, at_overlap(-1.01e-6), s).active);
+  // In contact: s = D_min, the DMT value 2 pi w R* on top of the Hertz force.
+  const double xi = 1e-9;
+  const auto r = Vdw::evaluate(p, at_overlap(xi), s);
+  const double hertz = 4.0 / 3.0 * cYs * std::sqrt(cRs * xi) * xi;
+  EXPECT_NEAR((hertz - normal_force(r)) / (2.0 * std::numbers::pi * cW * cRs), 1.0, 1e-9);
+}
+
+TEST(AutoAdhesion, SkipsWhenBondNumberIsSmallAndSaysSo) {
+  MaterialProps m = test::peer_material();
+  m.surface_energy_j_m2 = 1e-6;  // 300 um spheres: Bo ~ 1e-3
+  EngineConfig cfg = test::bare_config(m, 1e-6);
+  cfg.gravity_m_s2 = {0, 0, -9.81};
+  cfg.model.adhesion = AdhesionModel::automatic;
+  ParticleStore s;
+  s.add(test::sphere(1, {0, 0, 0}, {}));
+  Simulation sim(cfg, std::move(s));
+  bool found = false;
+  for (const auto& t : sim.physics_terms()) {
+    if (t.name != "adhesion") continue;
+    found = true;
+    EXPECT_FALSE(t.active);
+    EXPECT_NE(t.reason.find("Bond number"), std::string::npos) << t.reason;
+  }
+  EXPECT_TRUE(found);
+  // 30 um spheres with a real powder surface energy: adhesion matters (Bo >> 1).
+  m.surface_energy_j_m2 = 0.1;
+  cfg.materials = {m};
+  ParticleStore s2;
+  s2.add(test::sphere(1, {0, 0, 0}, {}, 15e-6));
+  Simulation sim2(cfg, std::move(s2));
+  for (const auto& t : sim2.physics_terms()) {
+    if (t.name == "adhesion") EXPECT_TRUE(t.active) << t.reason;
+  }
+}
+
+}  // namespace
+}  // namespace rigtwin::sim

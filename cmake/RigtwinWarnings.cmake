@@ -1,9 +1,11 @@
 # rigtwin_target_defaults(<target>): the project's warning set, applied to every
 # first-party target. Warnings become errors with -DRIGTWIN_WERROR=ON (CI presets).
+# -Wnull-dereference is left out: GCC 12 at -O3 reports false positives inside libstdc++
+# (stl_construct.h), which -Werror would turn into failed builds.
 function(rigtwin_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-    -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
   if(RIGTWIN_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -54,7 +54,7 @@ void run_add(const ContainerArgs& a) {
   if (a.json) {
     print_json(to_json(c));
   } else {
-    std::cout << fmt::format("container {} '{}' added: D = {} mm, height {} mm\n", c.id, c.name,
+    std::cout << fmt::format("container {} '{}' added: D = {:.6g} mm, height {:.6g} mm\n", c.id, c.name,
                              c.inner_diameter_m * 1e3, c.height_m * 1e3);
   }
 }

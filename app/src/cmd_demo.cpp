@@ -1,5 +1,315 @@
-// placeholder until the demo command lands; the owner replaces this file.
+// `rigtwin demo`: the main job on its embedded defaults. A short tour of the whole chain on one
+// local SQLite file: the motor model (Eq. 2), the paper's rig seeded into the database, a powder
+// and a container, the bundled demo readings entered as experiments (Eq. 8 densities with their
+// uncertainty), sensor runs recorded from the virtual rig at the experiments' settings and from
+// the bundled log, their vibration analysed (IEEE 1057 sine fits), and everything listed.
+// Running it twice adds nothing: every step looks for what it made before.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "cli_util.hpp"
 #include "commands.hpp"
+#include "daq_record.hpp"
+#include "db_cli.hpp"
+#include "rigtwin/daq/vibration_estimate.hpp"
+#include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/sensor_runs.hpp"
+#include "rigtwin/model/error.hpp"
+#include "rigtwin/model/kinematics.hpp"
+#include "rigtwin/model/motor.hpp"
+
 namespace rigtwin::app {
-void add_demo_command(CLI::App& /*root*/) {}
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  std::string dir = "rigtwin-demo";
+  std::string examples;  // folder holding experiments/ and logs/; found automatically if empty
+  double record_s = 2.0;
+  bool json = false;
+};
+
+// The demo's powder and container (illustrative, stated as such in the readings file).
+constexpr const char* cPowder = "demo-iron-30um";
+constexpr const char* cContainer = "demo-30mm";
+constexpr const char* cReadings = "experiments/demo-readings.csv";
+constexpr const char* cBundledLog = "logs/virtual-30hz.csv";
+
+// Demo assumption, not a calibration: the eccentric setting (percent) scales the amplitude.
+double demo_amplitude_m(double setting) { return setting * 0.75e-5; }  // 40 -> 0.30 mm, 70 -> 0.525 mm
+
+fs::path find_examples(const std::string& given) {
+  std::vector<fs::path> candidates;
+  if (!given.empty()) candidates.emplace_back(given);
+  candidates.emplace_back("examples");
+  candidates.emplace_back(fs::path(RIGTWIN_SOURCE_DIR) / "examples");
+  for (const auto& c : candidates) {
+    if (fs::exists(c / cReadings)) return c;
+  }
+  throw InputError("--examples", fmt::format("cannot find {} under ./examples or {}/examples; pass --examples DIR",
+                                             cReadings, RIGTWIN_SOURCE_DIR));
+}
+
+struct Reading {
+  std::string label;
+  double setting = 0, inverter_hz = 0, duration_s = 0, mass_g = 0;
+  std::vector<double> before_mm, after_mm;
+};
+
+std::vector<Reading> load_readings(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "cannot open the demo readings");
+  std::vector<Reading> rows;
+  std::string line;
+  int line_no = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    if (!header_seen) { header_seen = true; continue; }
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    const std::string where = fmt::format("{}:{}", file.string(), line_no);
+    if (f.size() != 25) throw InputError(where, fmt::format("expected 25 fields, got {}", f.size()));
+    Reading r;
+    r.label = f[0];
+    r.setting = parse_number(f[1], where + " eccentric_setting");
+    r.inverter_hz = parse_number(f[2], where + " inverter_hz");
+    r.duration_s = parse_number(f[3], where + " duration_s");
+    r.mass_g = parse_number(f[4], where + " mass_g");
+    for (int i = 0; i < 10; ++i) r.before_mm.push_back(parse_number(f[5 + i], where + " before"));
+    for (int i = 0; i < 10; ++i) r.after_mm.push_back(parse_number(f[15 + i], where + " after"));
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string demo_note(const std::string& label) { return "demo:" + label; }
+
+// Step 2-3: rig, powder, container, experiments. Returns label -> experiment id.
+std::map<std::string, std::int64_t> enter_experiments(db::Connection& conn, const std::vector<Reading>& readings,
+                                                      int& added) {
+  db::ensure_default_rig(conn);
+  if (!db::find_powder(conn, cPowder)) {
+    db::Powder p;
+    p.name = cPowder;
+    p.material_key = "iron";
+    p.particle_density_kg_m3 = 7870.0;
+    p.psd_kind = db::PsdKind::gaussian;
+    p.psd_mean_m = 30e-6;  // the paper's iron powder, d50 = 30 um (Section 2.2)
+    p.psd_std_m = 6e-6;    // "variance 0.2" read as sigma = 0.2 * mean (Section 4.1)
+    p.note = "demo powder: iron, Gaussian d = 30 +- 6 um";
+    db::add_powder(conn, p);
+  }
+  if (!db::find_container(conn, cContainer)) {
+    db::Container c;
+    c.name = cContainer;
+    c.inner_diameter_m = 30e-3;
+    c.height_m = 300e-3;  // the paper's 300 mm organic-glass container (Section 2.2)
+    c.diameter_tolerance_m = 0.05e-3;
+    c.note = "demo container: 30 mm inner diameter (assumed; the paper gives only the height)";
+    db::add_container(conn, c);
+  }
+  std::map<std::string, std::int64_t> ids;
+  for (const auto& e : db::list_experiments(conn)) {
+    if (e.note.rfind("demo:", 0) == 0) ids[e.note.substr(5)] = e.id;
+  }
+  for (const auto& r : readings) {
+    if (ids.count(r.label) != 0) continue;
+    db::ExperimentInput in;
+    in.powder = cPowder;
+    in.container = cContainer;
+    in.powder_mass_kg = r.mass_g * 1e-3;
+    in.balance_resolution_kg = 1e-5;
+    // 2-D vibration, horizontal x and vertical z at the same inverter frequency (Section 2.3).
+    in.inverter_frequency_hz = {r.inverter_hz, 0.0, r.inverter_hz};
+    in.eccentric_setting = {r.setting, 0.0, r.setting};
+    in.vibration_duration_s = r.duration_s;
+    in.operator_name = "rigtwin demo";
+    in.note = demo_note(r.label);
+    for (double h : r.before_mm) in.heights_before_m.push_back(h * 1e-3);
+    for (double h : r.after_mm) in.heights_after_m.push_back(h * 1e-3);
+    ids[r.label] = db::add_experiment(conn, in);
+    ++added;
+  }
+  return ids;
+}
+
+struct ChannelFit {
+  std::string channel;
+  daq::SineFitResult fit;
+};
+
+std::vector<ChannelFit> analyse_run(db::Connection& conn, std::int64_t run_id) {
+  const db::SensorRunData run = db::load_sensor_run(conn, run_id);
+  const std::size_t nc = run.info.channels.size();
+  std::vector<double> t(run.ticks.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    t[i] = static_cast<double>(run.ticks[i] - run.ticks.front()) * run.info.tick_resolution_s;
+  }
+  std::vector<ChannelFit> fits;
+  std::vector<double> y(t.size());
+  for (std::size_t c = 0; c < nc; ++c) {
+    for (std::size_t i = 0; i < t.size(); ++i) y[i] = run.values_m[i * nc + c];
+    try {
+      fits.push_back({run.info.channels[c], daq::estimate_vibration(t, y).fit});
+    } catch (const InputError& e) {
+      spdlog::warn("run {} channel {}: {}", run_id, run.info.channels[c], e.what());
+    }
+  }
+  return fits;
+}
+
+void run_demo(const DemoArgs& a) {
+  const fs::path examples = find_examples(a.examples);
+  fs::create_directories(a.dir);
+  const fs::path db_file = fs::path(a.dir) / "rigtwin-demo.db";
+  nlohmann::json out;
+  std::ostringstream text;
+
+  // 1. The motor model, Eq. 2: a 2880 r/min, 50 Hz vibration motor on an inverter at 30 Hz.
+  const model::MotorModel motor{{2880.0, 50.0}, 0.0};
+  const double f_vib = motor.excitation_frequency_hz(30.0);
+  const double gamma = model::vibration_intensity(0.3e-3, f_vib);
+  text << fmt::format("1. Motor (Eq. 2): 2880 r/min at 50 Hz, inverter 30 Hz -> {:.1f} r/min = {:.2f} rev/s;\n"
+                      "   at A = 0.30 mm that is a vibration intensity (Eq. 17) of {:.3f}\n",
+                      motor.speed_rpm(30.0), motor.speed_rev_s(30.0), gamma);
+  out["motor"] = {{"rated_speed_rpm", 2880.0}, {"rated_frequency_hz", 50.0}, {"inverter_frequency_hz", 30.0},
+                  {"speed_rpm", motor.speed_rpm(30.0)}, {"excitation_frequency_hz", f_vib},
+                  {"amplitude_mm", 0.3}, {"vibration_intensity", gamma}};
+
+  // 2-3. Experiments with their Eq. 8 densities.
+  const auto readings = load_readings(examples / cReadings);
+  int added = 0;
+  std::map<std::string, std::int64_t> ids;
+  with_db_errors([&] {
+    auto conn = open_db_for_write(db_file.string());
+    ids = enter_experiments(conn, readings, added);
+  });
+  text << fmt::format("2. Database {}: rig 'yang2020', powder '{}', container '{}'\n", db_file.string(), cPowder,
+                      cContainer);
+  text << fmt::format("3. Experiments: {} demo readings, {} added now ({} already there)\n", readings.size(), added,
+                      readings.size() - static_cast<std::size_t>(added));
+
+  // 4. Sensor runs: the virtual rig at three of the experiments' settings, and the bundled log.
+  struct Planned { std::string label; std::string uri; };
+  std::vector<Planned> plan;
+  for (const auto& r : readings) {
+    if (r.label != "ecc40-15hz" && r.label != "ecc40-25hz" && r.label != "ecc70-20hz") continue;
+    const double a_mm = demo_amplitude_m(r.setting) * 1e3;
+    plan.push_back({r.label, fmt::format("virtual:?channels=top.x,top.z&fx={0}&fz={0}&ax_mm={1}&az_mm={1}"
+                                         "&noise_mm=0.002&rate_hz=2000&duration_s={2}&ramp_up_s=0.3&seed=7",
+                                         r.inverter_hz, a_mm, a.record_s)});
+  }
+  std::map<std::int64_t, std::int64_t> run_of_experiment;
+  std::int64_t replay_run = 0;
+  const std::string replay_uri = "replay:" + (examples / cBundledLog).string() + "?speed=max";
+  with_db_errors([&] {
+    auto conn = open_db_for_read(db_file.string());
+    for (const auto& s : db::list_sensor_runs(conn)) {
+      if (s.status != db::RunStatus::complete) continue;
+      if (s.experiment_id) run_of_experiment[*s.experiment_id] = s.run_id;
+      if (s.source_uri == replay_uri) replay_run = s.run_id;
+    }
+  });
+  int recorded = 0;
+  auto record = [&](const std::string& uri, std::optional<std::int64_t> experiment) {
+    RecordOptions o;
+    o.source = uri;
+    o.db = db_file.string();
+    o.experiment_id = experiment;
+    o.quiet = true;
+    const RecordResult r = record_run(o);
+    if (r.status != "complete") throw std::runtime_error(fmt::format("recording {} ended {}", uri, r.status));
+    ++recorded;
+    return r.run_id;
+  };
+  for (const auto& p : plan) {
+    const std::int64_t exp_id = ids.at(p.label);
+    if (run_of_experiment.count(exp_id) == 0) run_of_experiment[exp_id] = record(p.uri, exp_id);
+  }
+  if (replay_run == 0 && fs::exists(examples / cBundledLog)) replay_run = record(replay_uri, std::nullopt);
+  text << fmt::format("4. Sensor runs: {} recorded now (virtual rig at 3 settings, bundled log replayed)\n", recorded);
+
+  // 5. Vibration analysis of each run, and the motor model's prediction beside it.
+  text << "5. Vibration (IEEE 1057 four-parameter fit in the steady window):\n";
+  text << fmt::format("   {:>5} {:>12} {:>8} {:>10} {:>13} {:>11} {:>9}\n", "run", "experiment", "channel",
+                      "A (mm)", "f (Hz)", "phi (rad)", "Eq.2 (Hz)");
+  out["sensor_runs"] = nlohmann::json::array();
+  with_db_errors([&] {
+    auto conn = open_db_for_read(db_file.string());
+    std::vector<std::pair<std::int64_t, std::string>> runs;
+    for (const auto& p : plan) runs.emplace_back(run_of_experiment.at(ids.at(p.label)), p.label);
+    if (replay_run != 0) runs.emplace_back(replay_run, "(log)");
+    for (const auto& [run_id, label] : runs) {
+      const double f_inv = label == "(log)" ? 30.0 : db::get_experiment(conn, ids.at(label)).inverter_frequency_hz[0];
+      for (const auto& cf : analyse_run(conn, run_id)) {
+        const double predicted = motor.excitation_frequency_hz(f_inv);
+        text << fmt::format("   {:>5} {:>12} {:>8} {:>10.4f} {:>13.4f} {:>11.4f} {:>9.3f}\n", run_id, label, cf.channel,
+                            cf.fit.amplitude_m * 1e3, cf.fit.frequency_hz, cf.fit.phase_rad, predicted);
+        out["sensor_runs"].push_back({{"run_id", run_id}, {"experiment", label}, {"channel", cf.channel},
+                                      {"amplitude_mm", cf.fit.amplitude_m * 1e3},
+                                      {"amplitude_u_mm", cf.fit.amplitude_u_m * 1e3},
+                                      {"frequency_hz", cf.fit.frequency_hz}, {"frequency_u_hz", cf.fit.frequency_u_hz},
+                                      {"phase_rad", cf.fit.phase_rad}, {"motor_model_frequency_hz", predicted}});
+      }
+    }
+  });
+
+  // 6. The experiments as stored, with Eq. 8 before and after.
+  text << "6. Experiments (Eq. 8 packing density +- standard uncertainty):\n";
+  out["experiments"] = nlohmann::json::array();
+  with_db_errors([&] {
+    auto conn = open_db_for_read(db_file.string());
+    for (const auto& e : db::list_experiments(conn)) {
+      if (e.note.rfind("demo:", 0) != 0) continue;
+      nlohmann::json je{{"id", e.id}, {"label", e.note.substr(5)}, {"inverter_frequency_hz", e.inverter_frequency_hz[0]},
+                        {"eccentric_setting", e.eccentric_setting[0]}};
+      std::string line = fmt::format("   #{:<3} {:<12} {:>4.0f} Hz", e.id, e.note.substr(5), e.inverter_frequency_hz[0]);
+      for (const auto& ph : e.phases) {
+        line += fmt::format("  {} {:.4f} +- {:.4f}", ph.phase, ph.density.packing_density,
+                            ph.density.standard_uncertainty);
+        je[ph.phase + "_packing_density"] = ph.density.packing_density;
+        je[ph.phase + "_standard_uncertainty"] = ph.density.standard_uncertainty;
+      }
+      text << line << '\n';
+      out["experiments"].push_back(je);
+    }
+  });
+  text << fmt::format("Everything is in {} (inspect with `rigtwin experiment list --db {}`).\n", db_file.string(),
+                      db_file.string());
+  out["db"] = db_file.string();
+  out["experiments_added"] = added;
+  out["runs_recorded"] = recorded;
+  if (a.json) {
+    print_json(out);
+  } else {
+    std::cout << text.str();
+  }
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& root) {
+  auto args = std::make_shared<DemoArgs>();
+  auto* cmd = root.add_subcommand("demo", "The main job on embedded defaults: motor model, Eq. 8 experiments, "
+                                          "virtual-rig and replayed sensor runs, vibration analysis, in one SQLite file");
+  cmd->add_option("--dir", args->dir, "folder for the demo database (created)")->capture_default_str();
+  cmd->add_option("--examples", args->examples, "folder with experiments/ and logs/ (default: ./examples or the source tree's)");
+  cmd->add_option("--record-s", args->record_s, "length of each virtual-rig recording (s)")->capture_default_str()
+      ->check(CLI::Range(0.5, 60.0));
+  cmd->add_flag("--json", args->json, "print a JSON summary");
+  cmd->callback([args] { run_demo(*args); });
+}
+
 }  // namespace rigtwin::app

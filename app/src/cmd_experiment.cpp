@@ -116,9 +116,9 @@ nlohmann::ordered_json to_json(const db::Experiment& e) {
 
 void print_text(const db::Experiment& e) {
   std::cout << fmt::format("experiment {}  ({} UTC)\n", e.id, e.created_at);
-  std::cout << fmt::format("  rig {}, table {}, powder {}, container {} (D = {} mm)\n", e.rig_name,
+  std::cout << fmt::format("  rig {}, table {}, powder {}, container {} (D = {:.6g} mm)\n", e.rig_name,
                            db::to_string(e.table), e.powder_name, e.container_name, e.container_diameter_m * 1e3);
-  std::cout << fmt::format("  mass {} g (balance {} g), particle density {} kg/m^3\n", e.powder_mass_kg * 1e3,
+  std::cout << fmt::format("  mass {:.6g} g (balance {:.6g} g), particle density {:.6g} kg/m^3\n", e.powder_mass_kg * 1e3,
                            e.balance_resolution_kg * 1e3, e.particle_density_kg_m3);
   std::cout << fmt::format("  inverter x/y/z {}/{}/{} Hz, eccentric x/y/z {}/{}/{}, vibrated {} s\n",
                            e.inverter_frequency_hz[0], e.inverter_frequency_hz[1], e.inverter_frequency_hz[2],

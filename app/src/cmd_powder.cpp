@@ -63,10 +63,10 @@ nlohmann::ordered_json to_json(const db::Powder& p) {
 
 std::string psd_text(const db::Powder& p) {
   switch (p.psd_kind) {
-    case db::PsdKind::mono: return fmt::format("mono d = {} um", p.psd_diameter_m * 1e6);
-    case db::PsdKind::gaussian: return fmt::format("gaussian {} +- {} um", p.psd_mean_m * 1e6, p.psd_std_m * 1e6);
+    case db::PsdKind::mono: return fmt::format("mono d = {:.6g} um", p.psd_diameter_m * 1e6);
+    case db::PsdKind::gaussian: return fmt::format("gaussian {:.6g} +- {:.6g} um", p.psd_mean_m * 1e6, p.psd_std_m * 1e6);
     case db::PsdKind::lognormal:
-      return fmt::format("lognormal d_g = {} um, sigma_g = {}", p.psd_geometric_mean_m * 1e6, p.psd_geometric_std);
+      return fmt::format("lognormal d_g = {:.6g} um, sigma_g = {:.6g}", p.psd_geometric_mean_m * 1e6, p.psd_geometric_std);
     case db::PsdKind::measured: return fmt::format("measured table, {} points", p.psd_table_diameter_m.size());
   }
   return {};
@@ -124,7 +124,7 @@ void run_add(const PowderArgs& a) {
   if (a.json) {
     print_json(to_json(p));
   } else {
-    std::cout << fmt::format("powder {} '{}' added: {} ({} kg/m^3), {}\n", p.id, p.name, p.material_key,
+    std::cout << fmt::format("powder {} '{}' added: {} ({:.6g} kg/m^3), {}\n", p.id, p.name, p.material_key,
                              p.particle_density_kg_m3, psd_text(p));
   }
 }

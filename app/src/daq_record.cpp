@@ -63,14 +63,14 @@ std::string metadata_json(const daq::LogMetadata& m) {
 RecordResult record_run(const RecordOptions& opt) {
   using Clock = std::chrono::steady_clock;
   RecordResult result;
-  auto source = daq::open_source(opt.source);  // a bad URI fails before the file is touched
+  auto source = daq::open_source(opt.source);  // a bad URI or replay header fails before the
+  source->start();                             // file is touched
   std::optional<db::Connection> conn;
   with_db_errors([&] { conn.emplace(open_db_for_write(opt.db)); });
   result.stale_runs_aborted = db::mark_stale_runs_aborted(*conn);
   if (result.stale_runs_aborted > 0) {
     spdlog::warn("marked {} run(s) left 'running' by a killed recorder as aborted", result.stale_runs_aborted);
   }
-  source->start();
 
   StopSignals signals;
   std::unique_ptr<db::SensorRunWriter> writer;
@@ -138,6 +138,9 @@ RecordResult record_run(const RecordOptions& opt) {
         }
         for (const auto& e : batch.errors) writer->quarantine(e.line_number, e.raw, e.reason);
         for (const auto& e : batch.events) writer->event(e.tick, daq::to_string(e.kind), e.detail);
+        // The writer commits by age when rows arrive; a source gone quiet must not leave the
+        // last rows uncommitted (kill -9 would lose them), so commit on an idle read too.
+        if (rows == 0) writer->flush();
       } else {
         early_errors.insert(early_errors.end(), batch.errors.begin(), batch.errors.end());
         early_events.insert(early_events.end(), batch.events.begin(), batch.events.end());

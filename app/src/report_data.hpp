@@ -77,8 +77,8 @@ struct AmplitudeSeries {
 /// amplitudes, density against frequency. The Gamma figure (Fig. 9) is derived from it with
 /// Eq. 17, Gamma = A (2 pi f)^2 / g.
 struct DensitySweep {
-  std::string name;     ///< e.g. "316L 30 um, container C50"
-  std::string powder;   ///< shown in the caption
+  std::string name;    ///< e.g. "316L 30 um, container C50"
+  std::string powder;  ///< shown in the caption
   std::vector<AmplitudeSeries> amplitudes;
 };
 

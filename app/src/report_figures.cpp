@@ -2,11 +2,10 @@
 // amplitude's index in the sweep, so one amplitude looks the same in Fig. 7/8 and Fig. 9.
 #include "report_figures.hpp"
 
-#include <rigtwin/model/kinematics.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <rigtwin/model/kinematics.hpp>
 
 #include "report_svg.hpp"
 
@@ -27,23 +26,25 @@ std::string density_text(double rho, double u) {
 }
 
 std::string point_title(double amplitude_m, const DensityPoint& p, const char* what) {
-  std::string s = amplitude_label(amplitude_m) + ", f = " + format_fixed(p.frequency_hz, 1) + " Hz, Γ = " +
-                  format_fixed(model::vibration_intensity(amplitude_m, p.frequency_hz), 2) + ": ρ = " +
-                  density_text(p.density, p.density_uncertainty) + " (" + what;
+  std::string s =
+      amplitude_label(amplitude_m) + ", f = " + format_fixed(p.frequency_hz, 1) +
+      " Hz, Γ = " + format_fixed(model::vibration_intensity(amplitude_m, p.frequency_hz), 2) +
+      ": ρ = " + density_text(p.density, p.density_uncertainty) + " (" + what;
   if (!p.label.empty()) s += ", " + p.label;
   return s + ")";
 }
 
 /// x of a density point: frequency (Fig. 7/8) or Gamma (Fig. 9).
 template <class XOf>
-std::vector<svg::Point> density_points(double amplitude_m, const std::vector<DensityPoint>& in, XOf x_of,
-                                       const char* what) {
+std::vector<svg::Point> density_points(double amplitude_m, const std::vector<DensityPoint>& in,
+                                       XOf x_of, const char* what) {
   std::vector<svg::Point> out;
   for (const DensityPoint& p : in) {
     if (!finite(p.frequency_hz) || !finite(p.density)) continue;
     out.push_back({x_of(p), p.density, p.density_uncertainty, point_title(amplitude_m, p, what)});
   }
-  std::sort(out.begin(), out.end(), [](const svg::Point& a, const svg::Point& b) { return a.x < b.x; });
+  std::sort(out.begin(), out.end(),
+            [](const svg::Point& a, const svg::Point& b) { return a.x < b.x; });
   return out;
 }
 
@@ -56,7 +57,8 @@ bool sweep_has_data(const DensitySweep& s) {
 }
 
 template <class XOf>
-svg::Chart density_chart(const DensitySweep& sweep, XOf x_of, bool connect_experiments, bool dashed_twin) {
+svg::Chart density_chart(const DensitySweep& sweep, XOf x_of, bool connect_experiments,
+                         bool dashed_twin) {
   svg::Chart c;
   for (std::size_t i = 0; i < sweep.amplitudes.size(); ++i) {
     const AmplitudeSeries& a = sweep.amplitudes[i];
@@ -106,7 +108,9 @@ std::optional<double> interpolate(const std::vector<svg::Point>& pts, double x) 
 
 }  // namespace
 
-std::string format_mm(double metres, int decimals) { return format_fixed(metres * 1e3, decimals) + " mm"; }
+std::string format_mm(double metres, int decimals) {
+  return format_fixed(metres * 1e3, decimals) + " mm";
+}
 
 std::optional<Figure> density_frequency_figure(const DensitySweep& sweep) {
   if (!sweep_has_data(sweep)) return std::nullopt;
@@ -116,9 +120,10 @@ std::optional<Figure> density_frequency_figure(const DensitySweep& sweep) {
   c.aria_label = "Packing density against vibration frequency, " + sweep_title(sweep);
   Figure f;
   f.svg = svg::render_chart(c);
-  f.caption_html = "<b>Packing density against frequency</b> for each amplitude, " + escape(sweep_title(sweep)) +
-                   ". Markers: experiments (Eq. 8), error bars ±1 standard uncertainty; lines with open "
-                   "markers: twin (DEM) runs at the same settings. Compare the paper's Fig. 7 and 8.";
+  f.caption_html =
+      "<b>Packing density against frequency</b> for each amplitude, " + escape(sweep_title(sweep)) +
+      ". Markers: experiments (Eq. 8), error bars ±1 standard uncertainty; lines with open "
+      "markers: twin (DEM) runs at the same settings. Compare the paper's Fig. 7 and 8.";
   return f;
 }
 
@@ -130,7 +135,10 @@ std::optional<GammaSpread> largest_gamma_spread(const DensitySweep& sweep) {
       if (!finite(a.amplitude_m) || a.amplitude_m <= 0.0) continue;
       auto pts = density_points(
           a.amplitude_m, use_exp ? a.experiments : a.simulations,
-          [&](const DensityPoint& p) { return model::vibration_intensity(a.amplitude_m, p.frequency_hz); }, "");
+          [&](const DensityPoint& p) {
+            return model::vibration_intensity(a.amplitude_m, p.frequency_hz);
+          },
+          "");
       if (pts.size() >= 2) curves.emplace_back(a.amplitude_m, std::move(pts));
     }
     std::optional<GammaSpread> best;
@@ -148,7 +156,8 @@ std::optional<GammaSpread> largest_gamma_spread(const DensitySweep& sweep) {
           const double spread = std::abs(*yi - *yj);
           if (best && spread <= best->density_high - best->density_low) continue;
           const bool i_low = *yi < *yj;
-          best = GammaSpread{g, i_low ? ai : aj, std::min(*yi, *yj), i_low ? aj : ai, std::max(*yi, *yj)};
+          best = GammaSpread{g, i_low ? ai : aj, std::min(*yi, *yj), i_low ? aj : ai,
+                             std::max(*yi, *yj)};
         }
       }
     if (best) return best;
@@ -159,13 +168,16 @@ std::optional<GammaSpread> largest_gamma_spread(const DensitySweep& sweep) {
 std::optional<Figure> density_gamma_figure(const DensitySweep& sweep) {
   if (!sweep_has_data(sweep)) return std::nullopt;
   svg::Chart c = density_chart(
-      sweep, [](double a, const DensityPoint& p) { return model::vibration_intensity(a, p.frequency_hz); }, true,
-      true);
+      sweep,
+      [](double a, const DensityPoint& p) { return model::vibration_intensity(a, p.frequency_hz); },
+      true, true);
   c.x.title = "Vibration intensity Γ = A(2πf)²/g (–)";
   c.aria_label = "Packing density against vibration intensity, " + sweep_title(sweep);
   Figure f;
-  f.caption_html = "<b>Packing density against vibration intensity Γ</b> (Eq. 17), " + escape(sweep_title(sweep)) +
-                   ". One colour and marker per amplitude, experiments joined in order of Γ, twin dashed.";
+  f.caption_html =
+      "<b>Packing density against vibration intensity Γ</b> (Eq. 17), " +
+      escape(sweep_title(sweep)) +
+      ". One colour and marker per amplitude, experiments joined in order of Γ, twin dashed.";
   if (const auto s = largest_gamma_spread(sweep)) {
     c.vlines.push_back({s->gamma, "same Γ = " + format_fixed(s->gamma, 2)});
     svg::Series mark;
@@ -176,15 +188,19 @@ std::optional<Figure> density_gamma_figure(const DensitySweep& sweep) {
     mark.marker_size = 7.0;
     mark.legend_rank = 1000;
     const std::string at = "Γ = " + format_fixed(s->gamma, 2) + ": ρ = ";
-    mark.points = {{s->gamma, s->density_low, 0.0, at + format_fixed(s->density_low, 3) + " at " +
-                                                        amplitude_label(s->amplitude_low_m) + " (interpolated)"},
-                   {s->gamma, s->density_high, 0.0, at + format_fixed(s->density_high, 3) + " at " +
-                                                         amplitude_label(s->amplitude_high_m) + " (interpolated)"}};
+    mark.points = {{s->gamma, s->density_low, 0.0,
+                    at + format_fixed(s->density_low, 3) + " at " +
+                        amplitude_label(s->amplitude_low_m) + " (interpolated)"},
+                   {s->gamma, s->density_high, 0.0,
+                    at + format_fixed(s->density_high, 3) + " at " +
+                        amplitude_label(s->amplitude_high_m) + " (interpolated)"}};
     c.series.push_back(std::move(mark));
     f.caption_html += " <span class=\"finding\">Γ alone does not fix the density: at Γ = " +
-                      format_fixed(s->gamma, 2) + " the bed reaches ρ = " + format_fixed(s->density_low, 3) +
-                      " at " + escape(amplitude_label(s->amplitude_low_m)) + " but ρ = " +
-                      format_fixed(s->density_high, 3) + " at " + escape(amplitude_label(s->amplitude_high_m)) +
+                      format_fixed(s->gamma, 2) +
+                      " the bed reaches ρ = " + format_fixed(s->density_low, 3) + " at " +
+                      escape(amplitude_label(s->amplitude_low_m)) +
+                      " but ρ = " + format_fixed(s->density_high, 3) + " at " +
+                      escape(amplitude_label(s->amplitude_high_m)) +
                       " (curves interpolated in Γ), as the paper concludes from its Fig. 9.</span>";
   }
   f.svg = svg::render_chart(c);
@@ -197,10 +213,13 @@ std::optional<Figure> trace_figure(const DisplacementTrace& tr) {
   for (std::size_t i = 0; i < n; ++i)
     if (finite(tr.t_s[i]) && finite(tr.y_m[i])) ok.push_back(i);
   if (ok.empty()) return std::nullopt;
-  const bool fit_ok = finite(tr.fit_amplitude_m) && finite(tr.fit_frequency_hz) && finite(tr.fit_phase_rad) &&
-                      finite(tr.fit_offset_m) && tr.fit_frequency_hz > 0.0;
+  const bool fit_ok = finite(tr.fit_amplitude_m) && finite(tr.fit_frequency_hz) &&
+                      finite(tr.fit_phase_rad) && finite(tr.fit_offset_m) &&
+                      tr.fit_frequency_hz > 0.0;
   const auto fit_at = [&](double t) {
-    return tr.fit_offset_m + tr.fit_amplitude_m * std::sin(2.0 * std::numbers::pi * tr.fit_frequency_hz * t + tr.fit_phase_rad);
+    return tr.fit_offset_m +
+           tr.fit_amplitude_m *
+               std::sin(2.0 * std::numbers::pi * tr.fit_frequency_hz * t + tr.fit_phase_rad);
   };
   double t0 = tr.t_s[ok.front()], t1 = t0;
   for (std::size_t i : ok) {
@@ -218,13 +237,15 @@ std::optional<Figure> trace_figure(const DisplacementTrace& tr) {
 
   svg::Series meas;
   meas.kind = svg::SeriesKind::scatter;
-  meas.name = "measured, " + axis_name + " axis" + (stride > 1 ? " (1 in " + std::to_string(stride) + " samples)" : "");
+  meas.name = "measured, " + axis_name + " axis" +
+              (stride > 1 ? " (1 in " + std::to_string(stride) + " samples)" : "");
   meas.colour = svg::palette_colour(0);
   meas.marker_size = 2.6;
   for (std::size_t k = 0; k < in_window.size(); k += stride) {
     const std::size_t i = in_window[k];
     meas.points.push_back({tr.t_s[i], tr.y_m[i] * 1e3, 0.0,
-                           "t = " + format_fixed(tr.t_s[i], 4) + " s, S = " + format_fixed(tr.y_m[i] * 1e3, 4) + " mm"});
+                           "t = " + format_fixed(tr.t_s[i], 4) +
+                               " s, S = " + format_fixed(tr.y_m[i] * 1e3, 4) + " mm"});
   }
   svg::Chart c;
   c.height = 340.0;
@@ -234,8 +255,10 @@ std::optional<Figure> trace_figure(const DisplacementTrace& tr) {
   c.series.push_back(std::move(meas));
   std::string fit_text = "no sine fit available";
   if (fit_ok) {
-    fit_text = "A = " + format_mm(tr.fit_amplitude_m, 3) + ", f = " + format_fixed(tr.fit_frequency_hz, 2) +
-               " Hz, φ = " + format_fixed(tr.fit_phase_rad, 2) + " rad, offset " + format_mm(tr.fit_offset_m, 3);
+    fit_text = "A = " + format_mm(tr.fit_amplitude_m, 3) +
+               ", f = " + format_fixed(tr.fit_frequency_hz, 2) +
+               " Hz, φ = " + format_fixed(tr.fit_phase_rad, 2) + " rad, offset " +
+               format_mm(tr.fit_offset_m, 3);
     svg::Series fit;
     fit.kind = svg::SeriesKind::line;
     fit.name = "fitted sine, Eq. 1";
@@ -248,15 +271,17 @@ std::optional<Figure> trace_figure(const DisplacementTrace& tr) {
     }
     c.series.push_back(std::move(fit));
   }
-  std::string caption = "<b>" + escape(tr.label.empty() ? "Displacement trace" : tr.label) + "</b>, " +
-                        escape(axis_name) + " axis: " + escape(fit_text) + ".";
+  std::string caption = "<b>" + escape(tr.label.empty() ? "Displacement trace" : tr.label) +
+                        "</b>, " + escape(axis_name) + " axis: " + escape(fit_text) + ".";
   if (fit_ok) {
     double ss = 0.0;
     for (std::size_t i : ok) ss += std::pow(tr.y_m[i] - fit_at(tr.t_s[i]), 2);
-    caption += " RMS residual " + format_fixed(std::sqrt(ss / static_cast<double>(ok.size())) * 1e3, 4) +
-               " mm over " + std::to_string(ok.size()) + " samples";
+    caption += " RMS residual " +
+               format_fixed(std::sqrt(ss / static_cast<double>(ok.size())) * 1e3, 4) + " mm over " +
+               std::to_string(ok.size()) + " samples";
     if (span < t1 - t0 - 1e-12)
-      caption += "; the first " + format_fixed(span, 3) + " s of " + format_fixed(t1 - t0, 1) + " s shown";
+      caption +=
+          "; the first " + format_fixed(span, 3) + " s of " + format_fixed(t1 - t0, 1) + " s shown";
     caption += ".";
   }
   Figure f;
@@ -276,19 +301,23 @@ std::optional<Figure> psd_figure(const PsdComparison& psd) {
   const double k = std::clamp(std::round(std::sqrt(n)), 6.0, 40.0);
   const double width = svg::nice_step(std::max(*mx - *mn, 1e-3) / k);
   const double first = std::floor(*mn / width) * width;
-  const auto bins = static_cast<std::size_t>(std::max(1.0, std::ceil((*mx - first) / width + 1e-9)));
+  const auto bins =
+      static_cast<std::size_t>(std::max(1.0, std::ceil((*mx - first) / width + 1e-9)));
   std::vector<double> counts(bins, 0.0);
-  for (double d : d_um) counts[std::min(bins - 1, static_cast<std::size_t>((d - first) / width))] += 1.0;
+  for (double d : d_um)
+    counts[std::min(bins - 1, static_cast<std::size_t>((d - first) / width))] += 1.0;
   const int dec = std::max(0, static_cast<int>(-std::floor(std::log10(width) + 1e-9)));
 
   svg::Series bars;
   bars.kind = svg::SeriesKind::bars;
   bars.name = "sampled diameters (N = " + std::to_string(d_um.size()) + ")";
   bars.colour = svg::palette_colour(0);
-  for (std::size_t b = 0; b <= bins; ++b) bars.bar_edges.push_back(first + width * static_cast<double>(b));
+  for (std::size_t b = 0; b <= bins; ++b)
+    bars.bar_edges.push_back(first + width * static_cast<double>(b));
   for (std::size_t b = 0; b < bins; ++b)
     bars.points.push_back({first + width * (static_cast<double>(b) + 0.5), counts[b], 0.0,
-                           format_fixed(bars.bar_edges[b], dec) + "–" + format_fixed(bars.bar_edges[b + 1], dec) +
+                           format_fixed(bars.bar_edges[b], dec) + "–" +
+                               format_fixed(bars.bar_edges[b + 1], dec) +
                                " µm: " + format_fixed(counts[b], 0) + " particles"});
   svg::Chart c;
   c.height = 360.0;
@@ -297,7 +326,8 @@ std::optional<Figure> psd_figure(const PsdComparison& psd) {
   c.y.include_zero = true;
   c.aria_label = "Particle size histogram against the model, " + psd.powder;
   c.series.push_back(std::move(bars));
-  const bool model_ok = !psd.model_diameter_m.empty() && psd.model_diameter_m.size() == psd.model_pdf_per_m.size();
+  const bool model_ok =
+      !psd.model_diameter_m.empty() && psd.model_diameter_m.size() == psd.model_pdf_per_m.size();
   if (model_ok) {
     svg::Series m;
     m.kind = svg::SeriesKind::line;
@@ -307,14 +337,18 @@ std::optional<Figure> psd_figure(const PsdComparison& psd) {
     m.line_title = m.name + " (pdf × N × bin width)";
     // Expected count in a bin of width w (m) is N w q(d): the pdf scaled to the histogram.
     for (std::size_t i = 0; i < psd.model_diameter_m.size(); ++i)
-      m.points.push_back({psd.model_diameter_m[i] * 1e6, n * width * 1e-6 * psd.model_pdf_per_m[i], 0.0, ""});
+      m.points.push_back(
+          {psd.model_diameter_m[i] * 1e6, n * width * 1e-6 * psd.model_pdf_per_m[i], 0.0, ""});
     c.series.push_back(std::move(m));
   }
   Figure f;
   f.svg = svg::render_chart(c);
-  f.caption_html = "<b>Particle size distribution</b>, " + escape(psd.powder.empty() ? "powder" : psd.powder) + ": " +
-                   std::to_string(d_um.size()) + " sampled diameters in bins of " + format_fixed(width, dec) +
-                   " µm" + (model_ok ? ", against the model pdf scaled to counts (N × bin width × q(d))." : "; no model pdf given.");
+  f.caption_html = "<b>Particle size distribution</b>, " +
+                   escape(psd.powder.empty() ? "powder" : psd.powder) + ": " +
+                   std::to_string(d_um.size()) + " sampled diameters in bins of " +
+                   format_fixed(width, dec) + " µm" +
+                   (model_ok ? ", against the model pdf scaled to counts (N × bin width × q(d))."
+                             : "; no model pdf given.");
   return f;
 }
 
@@ -334,6 +368,8 @@ std::optional<BestPoint> best_of(const DensitySweep& sweep, bool experiments) {
 }  // namespace
 
 std::optional<BestPoint> best_experiment(const DensitySweep& sweep) { return best_of(sweep, true); }
-std::optional<BestPoint> best_simulation(const DensitySweep& sweep) { return best_of(sweep, false); }
+std::optional<BestPoint> best_simulation(const DensitySweep& sweep) {
+  return best_of(sweep, false);
+}
 
 }  // namespace rigtwin::app::report

@@ -61,11 +61,12 @@ figcaption b { color: var(--ink); }
   color: var(--muted); font-size: 14px; margin: 10px 0; }
 .note b { color: var(--ink); }
 code { font-family: ui-monospace, "SF Mono", Menlo, Consolas, "Liberation Mono", monospace;
-  font-size: .9em; background: #eef0f3; padding: 1px 5px; border-radius: 4px; color: var(--ink); }
+  font-size: .9em; background: #eef0f3; padding: 1px 5px; border-radius: 4px; color: var(--ink);
+  white-space: nowrap; }
 table { border-collapse: collapse; width: 100%; font-size: 13.5px; font-variant-numeric: tabular-nums;
   margin: 8px 0 6px; }
 th, td { padding: 6px 10px; text-align: right; border-bottom: 1px solid var(--line); white-space: nowrap; }
-th:first-child, td:first-child { text-align: left; }
+th:first-child, td:first-child, th.t, td.t { text-align: left; }
 thead th { font-weight: 600; color: var(--muted); font-size: 12.5px; border-bottom: 2px solid #cfd5dd;
   white-space: normal; vertical-align: bottom; line-height: 1.3; }
 tbody tr:nth-child(even) td { background: #fafbfc; }
@@ -91,8 +92,8 @@ footer { color: var(--muted); font-size: 12.5px; text-align: center; margin: 26p
 )CSS";
 
 std::string note(const std::string& what_html, const std::string& how_html) {
-  return "<div class=\"note\"><b>Not available:</b> " + what_html + "<br><b>How to add it:</b> " + how_html +
-         "</div>\n";
+  return "<div class=\"note\"><b>Not available:</b> " + what_html + "<br><b>How to add it:</b> " +
+         how_html + "</div>\n";
 }
 
 void figure(std::ostringstream& o, const Figure& f) {
@@ -102,12 +103,13 @@ void figure(std::ostringstream& o, const Figure& f) {
 std::size_t count_points(const ReportData& d, bool experiments) {
   std::size_t n = 0;
   for (const DensitySweep& s : d.sweeps)
-    for (const AmplitudeSeries& a : s.amplitudes) n += experiments ? a.experiments.size() : a.simulations.size();
+    for (const AmplitudeSeries& a : s.amplitudes)
+      n += experiments ? a.experiments.size() : a.simulations.size();
   return n;
 }
 
-std::string best_card(const std::optional<BestPoint>& b, const std::string& kind, const std::string& sweep,
-                      const char* css) {
+std::string best_card(const std::optional<BestPoint>& b, const std::string& kind,
+                      const std::string& sweep, const char* css) {
   std::ostringstream o;
   o << "<div class=\"card " << css << "\"><div class=\"k\">Best " << kind
     << (sweep.empty() ? "" : " · <span>" + escape(sweep) + "</span>") << "</div>";
@@ -119,15 +121,17 @@ std::string best_card(const std::optional<BestPoint>& b, const std::string& kind
   std::string u;
   if (std::isfinite(b->density_uncertainty) && b->density_uncertainty > 0.0)
     u = " <small>± " + format_fixed(b->density_uncertainty, 3) + "</small>";
-  o << "<div class=\"v\">ρ = " << format_fixed(b->density, 3) << u << "</div><div class=\"s\">A = "
-    << format_mm(b->amplitude_m) << ", f = " << format_fixed(b->frequency_hz, 1) << " Hz"
+  o << "<div class=\"v\">ρ = " << format_fixed(b->density, 3) << u
+    << "</div><div class=\"s\">A = " << format_mm(b->amplitude_m)
+    << ", f = " << format_fixed(b->frequency_hz, 1) << " Hz"
     << (b->label.empty() ? "" : " <span>(" + escape(b->label) + ")</span>") << "</div></div>";
   return o.str();
 }
 
 void summary_section(std::ostringstream& o, const ReportData& d) {
   o << "<section class=\"summary\" id=\"summary\"><h2>Summary</h2>"
-       "<p class=\"lead\">The densest packing found so far, by experiment (Eq. 8 on the measured bed) and by "
+       "<p class=\"lead\">The densest packing found so far, by experiment (Eq. 8 on the measured "
+       "bed) and by "
        "the digital twin (DEM run at the measured vibration).</p><div class=\"cards\">";
   for (const DensitySweep& s : d.sweeps) {
     const std::string name = d.sweeps.size() > 1 ? s.name : std::string();
@@ -148,20 +152,24 @@ void summary_section(std::ostringstream& o, const ReportData& d) {
       << " <small>mean |Δρ|</small></div><div class=\"s\"><span>over " << pairs << " experiment"
       << (pairs == 1 ? "" : "s") << " with a twin run</span></div>";
   } else {
-    o << "<div class=\"v\"><small>no pairs yet</small></div><div class=\"s\"><span>needs an Eq. 8 reading and a "
+    o << "<div class=\"v\"><small>no pairs yet</small></div><div class=\"s\"><span>needs an Eq. 8 "
+         "reading and a "
          "twin run of the same experiment</span></div>";
   }
   o << "</div><div class=\"card plain\"><div class=\"k\">In this report</div><div class=\"v\">"
     << d.experiments.size() << " <small>experiment" << (d.experiments.size() == 1 ? "" : "s")
-    << "</small></div><div class=\"s\"><span>" << count_points(d, true) << " measured and " << count_points(d, false)
-    << " twin density points, " << d.traces.size() << " trace" << (d.traces.size() == 1 ? "" : "s") << ", "
-    << d.psds.size() << " PSD" << (d.psds.size() == 1 ? "" : "s") << "</span></div></div>";
+    << "</small></div><div class=\"s\"><span>" << count_points(d, true) << " measured and "
+    << count_points(d, false) << " twin density points, " << d.traces.size() << " trace"
+    << (d.traces.size() == 1 ? "" : "s") << ", " << d.psds.size() << " PSD"
+    << (d.psds.size() == 1 ? "" : "s") << "</span></div></div>";
   o << "</div>";
   if (d.sweeps.empty())
     o << note("no density sweep yet, so no best setting.",
               "record experiments at several settings with their Eq. 8 readings "
-              "(<code>rigtwin experiment</code>, <code>rigtwin density</code>), or run the twin over a grid with "
-              "<code>rigtwin sweep --db FILE --powder P --container C --amplitudes-mm … --frequencies-hz …</code>.");
+              "(<code>rigtwin experiment</code>, <code>rigtwin density</code>), or run the twin "
+              "over a grid with "
+              "<code>rigtwin sweep --db FILE --powder P --container C --amplitudes-mm … "
+              "--frequencies-hz …</code>.");
   o << "</section>\n";
 }
 
@@ -172,11 +180,14 @@ bool sweep_has_twin(const DensitySweep& s) {
 }
 
 void sweep_sections(std::ostringstream& o, const ReportData& d) {
-  o << "<section id=\"frequency\"><h2>Packing density against frequency</h2><p class=\"lead\">One curve per "
-       "amplitude, as in the paper's Fig. 7 (300 µm) and Fig. 8 (30 µm): the density first rises with frequency, "
+  o << "<section id=\"frequency\"><h2>Packing density against frequency</h2><p class=\"lead\">One "
+       "curve per "
+       "amplitude, as in the paper's Fig. 7 (300 µm) and Fig. 8 (30 µm): the density first rises "
+       "with frequency, "
        "peaks, then falls; larger amplitudes peak at lower frequencies.</p>\n";
   const std::string how_sweep =
-      "record experiments with their Eq. 8 readings, or run <code>rigtwin sweep --db FILE --powder P --container C "
+      "record experiments with their Eq. 8 readings, or run <code>rigtwin sweep --db FILE --powder "
+      "P --container C "
       "--amplitudes-mm … --frequencies-hz …</code>, then render the report again.";
   bool any = false;
   for (const DensitySweep& s : d.sweeps) {
@@ -185,14 +196,18 @@ void sweep_sections(std::ostringstream& o, const ReportData& d) {
       any = true;
       if (!sweep_has_twin(s))
         o << note("no twin runs for " + escape(s.name) + " yet, so no simulation lines.",
-                  "<code>rigtwin twin run --db FILE --experiment ID</code> per experiment, or <code>rigtwin sweep "
+                  "<code>rigtwin twin run --db FILE --experiment ID</code> per experiment, or "
+                  "<code>rigtwin sweep "
                   "…</code> over the grid.");
     }
   }
   if (!any) o << note("no packing-density points to plot.", how_sweep);
-  o << "</section>\n<section id=\"intensity\"><h2>Packing density against vibration intensity Γ</h2>"
-       "<p class=\"lead\">Γ = A(2πf)²/g (Eq. 17) folds amplitude and frequency into one number. The paper's Fig. 9 "
-       "shows it is not enough: the same Γ reached with different amplitudes gives different densities, so "
+  o << "</section>\n<section id=\"intensity\"><h2>Packing density against vibration intensity "
+       "Γ</h2>"
+       "<p class=\"lead\">Γ = A(2πf)²/g (Eq. 17) folds amplitude and frequency into one number. "
+       "The paper's Fig. 9 "
+       "shows it is not enough: the same Γ reached with different amplitudes gives different "
+       "densities, so "
        "amplitude and frequency must be chosen separately.</p>\n";
   any = false;
   for (const DensitySweep& s : d.sweeps)
@@ -205,8 +220,10 @@ void sweep_sections(std::ostringstream& o, const ReportData& d) {
 }
 
 void trace_section(std::ostringstream& o, const ReportData& d) {
-  o << "<section id=\"traces\"><h2>Measured vibration</h2><p class=\"lead\">Displacement of the table carrying "
-       "the container, with the sine S = A sin(2πft + φ) + offset (Eq. 1) fitted to it; the fitted A, f and φ are "
+  o << "<section id=\"traces\"><h2>Measured vibration</h2><p class=\"lead\">Displacement of the "
+       "table carrying "
+       "the container, with the sine S = A sin(2πft + φ) + offset (Eq. 1) fitted to it; the fitted "
+       "A, f and φ are "
        "what the twin is driven with.</p>\n";
   bool any = false;
   for (const DisplacementTrace& t : d.traces)
@@ -216,14 +233,17 @@ void trace_section(std::ostringstream& o, const ReportData& d) {
     }
   if (!any)
     o << note("no displacement traces in this database.",
-              "record or replay a sensor run with <code>rigtwin daq</code>, link it to the experiment, and analyse "
+              "record or replay a sensor run with <code>rigtwin daq</code>, link it to the "
+              "experiment, and analyse "
               "it (<code>rigtwin daq analyze</code>) so its sine fit is stored.");
   o << "</section>\n";
 }
 
 void psd_section(std::ostringstream& o, const ReportData& d) {
-  o << "<section id=\"psd\"><h2>Particle size distribution</h2><p class=\"lead\">Diameters drawn for the twin's "
-       "bed against the powder's model distribution (the paper uses Gaussian size distributions).</p>\n";
+  o << "<section id=\"psd\"><h2>Particle size distribution</h2><p class=\"lead\">Diameters drawn "
+       "for the twin's "
+       "bed against the powder's model distribution (the paper uses Gaussian size "
+       "distributions).</p>\n";
   bool any = false;
   for (const PsdComparison& p : d.psds)
     if (const auto f = psd_figure(p)) {
@@ -232,19 +252,23 @@ void psd_section(std::ostringstream& o, const ReportData& d) {
     }
   if (!any)
     o << note("no particle-size sample to compare with its model.",
-              "give the powder a PSD (<code>rigtwin psd …</code>) and run the twin once; the sampled diameters of "
+              "give the powder a PSD (<code>rigtwin psd …</code>) and run the twin once; the "
+              "sampled diameters of "
               "its bed are stored with the run.");
   o << "</section>\n";
 }
 
 void experiments_section(std::ostringstream& o, const ReportData& d) {
-  o << "<section id=\"experiments\"><h2>Experiments</h2><p class=\"lead\">Settings and measured vibration per "
-       "axis, the motor model's frequency and slip, the Eq. 8 packing density before and after vibration "
+  o << "<section id=\"experiments\"><h2>Experiments</h2><p class=\"lead\">Settings and measured "
+       "vibration per "
+       "axis, the motor model's frequency and slip, the Eq. 8 packing density before and after "
+       "vibration "
        "(± standard uncertainty) and the twin's densities at positions A, B, C and in bulk.</p>\n";
   const std::string tables = experiment_tables_html(d);
   if (tables.empty()) {
     o << note("no experiments in this database.",
-              "log one with <code>rigtwin experiment</code> (powder, container, mass, heights, inverter and eccentric "
+              "log one with <code>rigtwin experiment</code> (powder, container, mass, heights, "
+              "inverter and eccentric "
               "settings) and attach its sensor run.");
   } else {
     o << tables;
@@ -260,12 +284,14 @@ void write_report_html(const ReportData& d, std::ostream& out) {
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
        "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>"
     << escape(title) << "</title>\n<style>" << cCss << "</style>\n</head>\n<body>\n<main>\n";
-  o << "<header class=\"top\"><p class=\"kicker\">Experiment vs digital twin · powder packing under vibration</p>"
+  o << "<header class=\"top\"><p class=\"kicker\">Experiment vs digital twin · powder packing "
+       "under vibration</p>"
     << "<h1>" << escape(title) << "</h1><p class=\"meta\"><span>Database <b>"
     << (d.database_path.empty() ? "—" : escape(d.database_path)) << "</b></span><span>Generated <b>"
     << (d.generated_at.empty() ? "—" : escape(d.generated_at)) << "</b></span><span>rigtwin <b>"
     << (d.code_version.empty() ? "—" : escape(d.code_version)) << "</b></span></p></header>\n";
-  o << "<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#frequency\">Density vs frequency</a>"
+  o << "<nav class=\"toc\"><a href=\"#summary\">Summary</a><a href=\"#frequency\">Density vs "
+       "frequency</a>"
        "<a href=\"#intensity\">Density vs Γ</a><a href=\"#traces\">Measured vibration</a>"
        "<a href=\"#psd\">Particle sizes</a><a href=\"#experiments\">Experiments</a></nav>\n";
   summary_section(o, d);
@@ -274,8 +300,10 @@ void write_report_html(const ReportData& d, std::ostream& out) {
   psd_section(o, d);
   experiments_section(o, d);
   o << "<footer>Generated by rigtwin " << escape(d.code_version)
-    << ". Self-contained: inline SVG, no scripts, no network. Equations as numbered in Yang et al., "
-       "<i>Materials</i> 2020 (Eq. 1 sine displacement, Eq. 8 packing density, Eq. 17 vibration intensity). "
+    << ". Self-contained: inline SVG, no scripts, no network. Equations as numbered in Yang et "
+       "al., "
+       "<i>Materials</i> 2020 (Eq. 1 sine displacement, Eq. 8 packing density, Eq. 17 vibration "
+       "intensity). "
        "Hover a point for its values.</footer>\n</main>\n</body>\n</html>\n";
   out << o.str();
 }

@@ -25,8 +25,8 @@ std::string px(double v) { return format_fixed(v, 1); }
 
 /// Code points, not bytes, so "µm" and "Γ" count once.
 std::size_t text_length(std::string_view s) {
-  return static_cast<std::size_t>(
-      std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0u) != 0x80u; }));
+  return static_cast<std::size_t>(std::count_if(
+      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0u) != 0x80u; }));
 }
 
 struct Range {
@@ -107,8 +107,8 @@ std::string marker_mark(Marker m, double cx, double cy, double r, const std::str
       break;
     case Marker::square: {
       const double h = r * 0.88;
-      o << "<path d=\"M" << px(cx - h) << ' ' << px(cy - h) << "H" << px(cx + h) << "V" << px(cy + h)
-        << "H" << px(cx - h) << "Z\"" << style;
+      o << "<path d=\"M" << px(cx - h) << ' ' << px(cy - h) << "H" << px(cx + h) << "V"
+        << px(cy + h) << "H" << px(cx - h) << "Z\"" << style;
       break;
     }
     case Marker::diamond: {
@@ -122,7 +122,8 @@ std::string marker_mark(Marker m, double cx, double cy, double r, const std::str
       const double h = r * 1.2;
       const double s = m == Marker::triangle_up ? 1.0 : -1.0;
       o << "<path d=\"M" << px(cx) << ' ' << px(cy - s * h) << "L" << px(cx + h) << ' '
-        << px(cy + s * 0.8 * h) << "L" << px(cx - h) << ' ' << px(cy + s * 0.8 * h) << "Z\"" << style;
+        << px(cy + s * 0.8 * h) << "L" << px(cx - h) << ' ' << px(cy + s * 0.8 * h) << "Z\""
+        << style;
       break;
     }
   }
@@ -162,13 +163,15 @@ void render_series(std::ostringstream& o, const Series& s, const Frame& f) {
     const double y0 = f.sy(std::max(0.0, f.yt.values.front()));
     for (std::size_t k = 0; k < pts.size(); ++k) {
       const std::size_t i = idx[k];
-      if (i + 1 >= s.bar_edges.size() || !finite(s.bar_edges[i]) || !finite(s.bar_edges[i + 1])) continue;
+      if (i + 1 >= s.bar_edges.size() || !finite(s.bar_edges[i]) || !finite(s.bar_edges[i + 1]))
+        continue;
       const double xa = f.sx(s.bar_edges[i]) + 0.5;
       const double xb = f.sx(s.bar_edges[i + 1]) - 0.5;
       const double yt = f.sy(pts[k]->y);
-      const std::string tag = "<path class=\"bar\" d=\"M" + px(xa) + ' ' + px(y0) + "V" + px(yt) + "H" +
-                              px(xb) + "V" + px(y0) + "Z\" fill=\"" + s.colour +
-                              "\" fill-opacity=\"0.55\" stroke=\"" + s.colour + "\" stroke-width=\"0.8\"";
+      const std::string tag = "<path class=\"bar\" d=\"M" + px(xa) + ' ' + px(y0) + "V" + px(yt) +
+                              "H" + px(xb) + "V" + px(y0) + "Z\" fill=\"" + s.colour +
+                              "\" fill-opacity=\"0.55\" stroke=\"" + s.colour +
+                              "\" stroke-width=\"0.8\"";
       o << titled(tag, pts[k]->title);
     }
     o << "</g>\n";
@@ -190,17 +193,18 @@ void render_series(std::ostringstream& o, const Series& s, const Frame& f) {
     std::string d;
     for (std::size_t k = 0; k < pts.size(); ++k)
       d += (k == 0 ? "M" : "L") + px(f.sx(pts[k]->x)) + ' ' + px(f.sy(pts[k]->y));
-    const std::string tag = "<path class=\"line\" d=\"" + d + "\" fill=\"none\" stroke=\"" + s.colour +
-                            "\" stroke-width=\"" + (is_line ? "2.2" : "1.2") + "\" stroke-linejoin=\"round\"" +
+    const std::string tag = "<path class=\"line\" d=\"" + d + "\" fill=\"none\" stroke=\"" +
+                            s.colour + "\" stroke-width=\"" + (is_line ? "2.2" : "1.2") +
+                            "\" stroke-linejoin=\"round\"" +
                             (is_line ? "" : " stroke-opacity=\"0.7\"") + dash_attr(s.dashed);
     o << titled(tag, s.line_title);
   }
   if (!is_line || s.markers || pts.size() == 1) {
     for (const Point* p : pts) {
       const bool hollow = is_line;
-      const std::string tag = marker_mark(s.marker, f.sx(p->x), f.sy(p->y), hollow ? s.marker_size * 0.8 : s.marker_size,
-                                          hollow ? "#ffffff" : s.colour, hollow ? s.colour : "#ffffff",
-                                          hollow ? 1.8 : 1.0);
+      const std::string tag = marker_mark(
+          s.marker, f.sx(p->x), f.sy(p->y), hollow ? s.marker_size * 0.8 : s.marker_size,
+          hollow ? "#ffffff" : s.colour, hollow ? s.colour : "#ffffff", hollow ? 1.8 : 1.0);
       o << titled(tag, p->title);
     }
   }
@@ -210,8 +214,9 @@ void render_series(std::ostringstream& o, const Series& s, const Frame& f) {
 /// One legend glyph (28 px wide) at (x, y-centre).
 void legend_swatch(std::ostringstream& o, const Series& s, double x, double y) {
   if (s.kind == SeriesKind::bars) {
-    o << "<rect x=\"" << px(x + 4) << "\" y=\"" << px(y - 6) << "\" width=\"20\" height=\"12\" fill=\""
-      << s.colour << "\" fill-opacity=\"0.55\" stroke=\"" << s.colour << "\"/>";
+    o << "<rect x=\"" << px(x + 4) << "\" y=\"" << px(y - 6)
+      << "\" width=\"20\" height=\"12\" fill=\"" << s.colour << "\" fill-opacity=\"0.55\" stroke=\""
+      << s.colour << "\"/>";
     return;
   }
   const bool is_line = s.kind == SeriesKind::line;
@@ -219,12 +224,13 @@ void legend_swatch(std::ostringstream& o, const Series& s, double x, double y) {
     o << "<path d=\"M" << px(x) << ' ' << px(y) << "H" << px(x + 28) << "\" stroke=\"" << s.colour
       << "\" stroke-width=\"" << (is_line ? "2.2" : "1.2") << "\"" << dash_attr(s.dashed) << "/>";
   if (!is_line) {
-    o << "<path d=\"M" << px(x + 14) << ' ' << px(y - 7) << "V" << px(y + 7) << "\" stroke=\"" << s.colour
-      << "\" stroke-width=\"1.2\"/>";
+    o << "<path d=\"M" << px(x + 14) << ' ' << px(y - 7) << "V" << px(y + 7) << "\" stroke=\""
+      << s.colour << "\" stroke-width=\"1.2\"/>";
   }
   if (!is_line || s.markers)
     o << marker_mark(s.marker, x + 14, y, is_line ? s.marker_size * 0.8 : s.marker_size,
-                     is_line ? "#ffffff" : s.colour, is_line ? s.colour : "#ffffff", is_line ? 1.8 : 1.0)
+                     is_line ? "#ffffff" : s.colour, is_line ? s.colour : "#ffffff",
+                     is_line ? 1.8 : 1.0)
       << "/>";
 }
 
@@ -235,11 +241,21 @@ std::string escape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') break;
         out += c;
@@ -304,13 +320,14 @@ const std::string& palette_colour(std::size_t index) {
 }
 
 Marker palette_marker(std::size_t index) {
-  static constexpr std::array<Marker, 5> cMarkers = {Marker::circle, Marker::square, Marker::diamond,
-                                                     Marker::triangle_up, Marker::triangle_down};
+  static constexpr std::array<Marker, 5> cMarkers = {
+      Marker::circle, Marker::square, Marker::diamond, Marker::triangle_up, Marker::triangle_down};
   return cMarkers[index % cMarkers.size()];
 }
 
 std::size_t drawable_points(const Series& series) {
-  return static_cast<std::size_t>(std::count_if(series.points.begin(), series.points.end(), point_ok));
+  return static_cast<std::size_t>(
+      std::count_if(series.points.begin(), series.points.end(), point_ok));
 }
 
 std::string render_chart(const Chart& c) {
@@ -318,8 +335,9 @@ std::string render_chart(const Chart& c) {
   for (const Series& s : c.series)
     if (drawable_points(s) > 0) drawn.push_back(&s);
   std::vector<const Series*> legend = drawn;
-  std::stable_sort(legend.begin(), legend.end(),
-                   [](const Series* a, const Series* b) { return a->legend_rank < b->legend_rank; });
+  std::stable_sort(legend.begin(), legend.end(), [](const Series* a, const Series* b) {
+    return a->legend_rank < b->legend_rank;
+  });
 
   // Legend rows: items flow left to right and wrap at the plot width.
   const double plot_w = std::max(100.0, c.width - cMarginLeft - cMarginRight);
@@ -340,44 +358,56 @@ std::string render_chart(const Chart& c) {
 
   Range xr, yr;
   collect(c, xr, yr);
-  const bool bars = std::any_of(drawn.begin(), drawn.end(), [](const Series* s) { return s->kind == SeriesKind::bars; });
-  Frame f{cMarginLeft, top, plot_w, std::max(80.0, c.height - top - cMarginBottom),
-          axis_ticks(c.x, xr, !bars), axis_ticks(c.y, yr, true)};
+  const bool bars = std::any_of(drawn.begin(), drawn.end(),
+                                [](const Series* s) { return s->kind == SeriesKind::bars; });
+  Frame f{cMarginLeft,
+          top,
+          plot_w,
+          std::max(80.0, c.height - top - cMarginBottom),
+          axis_ticks(c.x, xr, !bars),
+          axis_ticks(c.y, yr, true)};
 
   std::ostringstream o;
   o << "<svg class=\"chart\" viewBox=\"0 0 " << px(c.width) << ' ' << px(c.height)
     << "\" role=\"img\" aria-label=\"" << escape(c.aria_label) << "\" font-size=\"12.5\">\n";
-  o << "<rect class=\"plot-bg\" x=\"" << px(f.left) << "\" y=\"" << px(f.top) << "\" width=\"" << px(f.width)
-    << "\" height=\"" << px(f.height) << "\" fill=\"#ffffff\"/>\n";
+  o << "<rect class=\"plot-bg\" x=\"" << px(f.left) << "\" y=\"" << px(f.top) << "\" width=\""
+    << px(f.width) << "\" height=\"" << px(f.height) << "\" fill=\"#ffffff\"/>\n";
   // Grid and tick labels.
   o << "<g class=\"grid\" stroke=\"#e3e6ea\" stroke-width=\"1\">";
-  for (double v : f.xt.values) o << "<path d=\"M" << px(f.sx(v)) << ' ' << px(f.top) << "V" << px(f.top + f.height) << "\"/>";
-  for (double v : f.yt.values) o << "<path d=\"M" << px(f.left) << ' ' << px(f.sy(v)) << "H" << px(f.left + f.width) << "\"/>";
+  for (double v : f.xt.values)
+    o << "<path d=\"M" << px(f.sx(v)) << ' ' << px(f.top) << "V" << px(f.top + f.height) << "\"/>";
+  for (double v : f.yt.values)
+    o << "<path d=\"M" << px(f.left) << ' ' << px(f.sy(v)) << "H" << px(f.left + f.width) << "\"/>";
   o << "</g>\n<g class=\"ticks\" fill=\"#4a5260\">";
   for (double v : f.xt.values)
-    o << "<text x=\"" << px(f.sx(v)) << "\" y=\"" << px(f.top + f.height + 18) << "\" text-anchor=\"middle\">"
-      << format_fixed(v, f.xt.decimals) << "</text>";
+    o << "<text x=\"" << px(f.sx(v)) << "\" y=\"" << px(f.top + f.height + 18)
+      << "\" text-anchor=\"middle\">" << format_fixed(v, f.xt.decimals) << "</text>";
   for (double v : f.yt.values)
-    o << "<text x=\"" << px(f.left - 8) << "\" y=\"" << px(f.sy(v) + 4.2) << "\" text-anchor=\"end\">"
-      << format_fixed(v, f.yt.decimals) << "</text>";
+    o << "<text x=\"" << px(f.left - 8) << "\" y=\"" << px(f.sy(v) + 4.2)
+      << "\" text-anchor=\"end\">" << format_fixed(v, f.yt.decimals) << "</text>";
   o << "</g>\n";
-  o << "<rect class=\"frame\" x=\"" << px(f.left) << "\" y=\"" << px(f.top) << "\" width=\"" << px(f.width)
-    << "\" height=\"" << px(f.height) << "\" fill=\"none\" stroke=\"#8a929e\" stroke-width=\"1\"/>\n";
+  o << "<rect class=\"frame\" x=\"" << px(f.left) << "\" y=\"" << px(f.top) << "\" width=\""
+    << px(f.width) << "\" height=\"" << px(f.height)
+    << "\" fill=\"none\" stroke=\"#8a929e\" stroke-width=\"1\"/>\n";
   // Axis titles.
-  o << "<text class=\"axis-title\" x=\"" << px(f.left + f.width / 2) << "\" y=\"" << px(c.height - 12)
-    << "\" text-anchor=\"middle\" font-size=\"13.5\" fill=\"#1d2330\">" << escape(c.x.title) << "</text>\n";
-  o << "<text class=\"axis-title\" transform=\"rotate(-90)\" x=\"" << px(-(f.top + f.height / 2)) << "\" y=\"18\""
-    << " text-anchor=\"middle\" font-size=\"13.5\" fill=\"#1d2330\">" << escape(c.y.title) << "</text>\n";
+  o << "<text class=\"axis-title\" x=\"" << px(f.left + f.width / 2) << "\" y=\""
+    << px(c.height - 12) << "\" text-anchor=\"middle\" font-size=\"13.5\" fill=\"#1d2330\">"
+    << escape(c.x.title) << "</text>\n";
+  o << "<text class=\"axis-title\" transform=\"rotate(-90)\" x=\"" << px(-(f.top + f.height / 2))
+    << "\" y=\"18\""
+    << " text-anchor=\"middle\" font-size=\"13.5\" fill=\"#1d2330\">" << escape(c.y.title)
+    << "</text>\n";
   // Reference lines under the data.
   for (const VLine& v : c.vlines) {
     if (!finite(v.x)) continue;
     const double x = f.sx(v.x);
-    o << "<g class=\"vline\"><path d=\"M" << px(x) << ' ' << px(f.top) << "V" << px(f.top + f.height)
+    o << "<g class=\"vline\"><path d=\"M" << px(x) << ' ' << px(f.top) << "V"
+      << px(f.top + f.height)
       << "\" stroke=\"#1d2330\" stroke-width=\"1\" stroke-dasharray=\"2 3\"/>";
     const bool right_half = x > f.left + 0.6 * f.width;
-    o << "<text x=\"" << px(right_half ? x - 6 : x + 6) << "\" y=\"" << px(f.top + 16) << "\" text-anchor=\""
-      << (right_half ? "end" : "start") << "\" fill=\"#1d2330\" font-size=\"12\">" << escape(v.label)
-      << "</text></g>\n";
+    o << "<text x=\"" << px(right_half ? x - 6 : x + 6) << "\" y=\"" << px(f.top + 16)
+      << "\" text-anchor=\"" << (right_half ? "end" : "start")
+      << "\" fill=\"#1d2330\" font-size=\"12\">" << escape(v.label) << "</text></g>\n";
   }
   for (const Series* s : drawn) render_series(o, *s, f);
   // Legend.
@@ -387,7 +417,8 @@ std::string render_chart(const Chart& c) {
       const double x = f.left + legend_pos[i].first;
       const double y = 14.0 + legend_pos[i].second * cLegendRowHeight + cLegendRowHeight / 2;
       legend_swatch(o, *legend[i], x, y);
-      o << "<text x=\"" << px(x + 35) << "\" y=\"" << px(y + 4.3) << "\">" << escape(legend[i]->name) << "</text>";
+      o << "<text x=\"" << px(x + 35) << "\" y=\"" << px(y + 4.3) << "\">"
+        << escape(legend[i]->name) << "</text>";
     }
     o << "</g>\n";
   }

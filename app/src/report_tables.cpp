@@ -21,7 +21,8 @@ bool finite(double v) { return std::isfinite(v); }
 
 std::string cell(const std::string& text) { return "<td>" + text + "</td>"; }
 
-std::string num_cell(std::optional<double> v, int decimals, double scale = 1.0, const std::string& unit = "") {
+std::string num_cell(std::optional<double> v, int decimals, double scale = 1.0,
+                     const std::string& unit = "") {
   if (!v || !finite(*v)) return cMissing;
   return cell(format_fixed(*v * scale, decimals) + unit);
 }
@@ -52,23 +53,26 @@ std::string experiment_name(const ExperimentReport& e) {
 std::string axis_table(const ExperimentReport& e) {
   if (e.axes.empty()) return "<p class=\"muted\">No axis settings or measurements recorded.</p>";
   std::ostringstream o;
-  o << "<table class=\"axes\"><thead><tr><th>Axis</th><th>Inverter f (Hz)</th><th>Eccentric setting</th>"
+  o << "<table class=\"axes\"><thead><tr><th>Axis</th><th>Inverter f (Hz)</th><th>Eccentric "
+       "setting</th>"
        "<th>Measured A (mm)</th><th>Measured f (Hz)</th><th>Measured φ (rad)</th>"
        "<th>Motor-model f (Hz)</th><th>Slip (%)</th></tr></thead><tbody>";
   for (const AxisReport& a : e.axes) {
     o << "<tr><td>" << escape(std::string(1, a.axis)) << "</td>";
     if (a.settings) {
-      o << num_cell(a.settings->inverter_frequency_hz, 1) << num_cell(a.settings->eccentric_setting, 1);
+      o << num_cell(a.settings->inverter_frequency_hz, 1)
+        << num_cell(a.settings->eccentric_setting, 1);
     } else {
       o << cMissing << cMissing;
     }
     if (a.measured) {
-      o << uncertain_cell(a.measured->amplitude_m, 3, 1e3) << uncertain_cell(a.measured->frequency_hz, 2)
-        << uncertain_cell(a.measured->phase_rad, 2);
+      o << uncertain_cell(a.measured->amplitude_m, 3, 1e3)
+        << uncertain_cell(a.measured->frequency_hz, 2) << uncertain_cell(a.measured->phase_rad, 2);
     } else {
       o << cMissing << cMissing << cMissing;
     }
-    o << num_cell(a.motor_model_frequency_hz, 2) << num_cell(a.motor_model_slip, 1, 100.0) << "</tr>";
+    o << num_cell(a.motor_model_frequency_hz, 2) << num_cell(a.motor_model_slip, 1, 100.0)
+      << "</tr>";
   }
   o << "</tbody></table>";
   return o.str();
@@ -80,9 +84,9 @@ std::string density_table(const ExperimentReport& e) {
   o << "<table class=\"density\"><thead><tr><th>Eq. 8 before</th><th>Eq. 8 after</th>"
        "<th>Twin A (5 mm)</th><th>Twin B (14 mm)</th><th>Twin C (23 mm)</th><th>Twin bulk</th>"
        "<th>Twin − exp.</th><th>Twin run time</th></tr></thead><tbody><tr>"
-    << uncertain_cell(e.density_before, 3) << uncertain_cell(e.density_after, 3) << num_cell(sim.position_a, 3)
-    << num_cell(sim.position_b, 3) << num_cell(sim.position_c, 3) << num_cell(sim.bulk, 3)
-    << signed_cell(twin_minus_experiment(e), 3);
+    << uncertain_cell(e.density_before, 3) << uncertain_cell(e.density_after, 3)
+    << num_cell(sim.position_a, 3) << num_cell(sim.position_b, 3) << num_cell(sim.position_c, 3)
+    << num_cell(sim.bulk, 3) << signed_cell(twin_minus_experiment(e), 3);
   if (sim.run_time_s && finite(*sim.run_time_s)) {
     o << cell(format_duration(*sim.run_time_s));
   } else {
@@ -94,16 +98,17 @@ std::string density_table(const ExperimentReport& e) {
 
 std::string overview_table(const ReportData& d) {
   std::ostringstream o;
-  o << "<table class=\"overview\"><thead><tr><th>Experiment</th><th>Powder</th><th>Container</th>"
+  o << "<table class=\"overview\"><thead><tr><th>Experiment</th><th class=\"t\">Powder</th><th "
+       "class=\"t\">Container</th>"
        "<th>ρ after (Eq. 8)</th><th>ρ twin bulk</th><th>Twin − exp.</th></tr></thead><tbody>";
   for (const ExperimentReport& e : d.experiments) {
     std::optional<double> bulk;
     if (e.simulated) bulk = e.simulated->bulk;
     o << "<tr><td><a href=\"#exp-" << e.id << "\">" << e.id << "</a>"
       << (e.label.empty() ? "" : " <span class=\"muted\">" + escape(e.label) + "</span>") << "</td>"
-      << "<td>" << escape(e.powder) << "</td><td>" << escape(e.container) << "</td>"
-      << uncertain_cell(e.density_after, 3) << num_cell(bulk, 3) << signed_cell(twin_minus_experiment(e), 3)
-      << "</tr>";
+      << "<td class=\"t\">" << escape(e.powder) << "</td><td class=\"t\">" << escape(e.container)
+      << "</td>" << uncertain_cell(e.density_after, 3) << num_cell(bulk, 3)
+      << signed_cell(twin_minus_experiment(e), 3) << "</tr>";
   }
   o << "</tbody></table>";
   return o.str();
@@ -136,12 +141,14 @@ std::string experiment_tables_html(const ReportData& d) {
   o << "<h3 class=\"sub\">Overview</h3>" << overview_table(d);
   for (const ExperimentReport& e : d.experiments) {
     o << "<div class=\"exp\" id=\"exp-" << e.id << "\"><h3>" << experiment_name(e) << "</h3>"
-      << "<p class=\"exp-meta\"><span>Powder <b>" << (e.powder.empty() ? "—" : escape(e.powder)) << "</b></span>"
-      << "<span>Container <b>" << (e.container.empty() ? "—" : escape(e.container)) << "</b></span></p>"
-      << axis_table(e) << density_table(e);
+      << "<p class=\"exp-meta\"><span>Powder <b>" << (e.powder.empty() ? "—" : escape(e.powder))
+      << "</b></span>"
+      << "<span>Container <b>" << (e.container.empty() ? "—" : escape(e.container))
+      << "</b></span></p>" << axis_table(e) << density_table(e);
     if (!e.simulated)
-      o << "<p class=\"muted small\">No twin run linked yet: <code>rigtwin twin run --db FILE --experiment " << e.id
-        << "</code></p>";
+      o << "<p class=\"muted small\">No twin run linked yet: <code>rigtwin twin run --db FILE "
+           "--experiment "
+        << e.id << "</code></p>";
     o << "</div>";
   }
   return o.str();

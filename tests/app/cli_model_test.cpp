@@ -217,7 +217,9 @@ TEST(CliPsd, MonoAndMeasured) {
   const CliResult m = run_cli({"psd", "sample", "--distribution", "mono", "--mean-um", "30", "--count", "3",
                                "--seed", "1"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
-  EXPECT_EQ(m.out, "diameter_um\n30\n30\n30\n");
+  const auto d = parse_csv(m.out);
+  ASSERT_EQ(d.size(), 3U);
+  for (double x : d) EXPECT_NEAR(x, 30.0, 1e-12);
   const CliResult t = run_cli({"psd", "stats", "--distribution", "measured", "--sizes-um", "10,20",
                                "--cumulative-percent", "0,100", "--json"});
   ASSERT_EQ(t.exit_code, 0) << t.err;

@@ -3,8 +3,6 @@
 // example page (shaped like the seed paper's Fig. 7-9) screenshot in headless Chromium if present.
 #include <gtest/gtest.h>
 
-#include <rigtwin/model/kinematics.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +12,7 @@
 #include <numbers>
 #include <random>
 #include <regex>
+#include <rigtwin/model/kinematics.hpp>
 #include <string>
 
 #include "report_data.hpp"
@@ -35,7 +34,8 @@ std::size_t count(const std::string& s, const std::string& what) {
 }
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -43,7 +43,8 @@ std::string lower(std::string s) {
 std::vector<std::string> external_references(const std::string& html) {
   const std::string h = lower(html);
   std::vector<std::string> found;
-  for (const char* bad : {"http:", "https:", "//", "src=", "@import", "url(", "<script", "<link", "<img", "<iframe"})
+  for (const char* bad :
+       {"http:", "https:", "//", "src=", "@import", "url(", "<script", "<link", "<img", "<iframe"})
     if (h.find(bad) != std::string::npos) found.emplace_back(bad);
   for (std::size_t p = h.find("href="); p != std::string::npos; p = h.find("href=", p + 5))
     if (h.compare(p, 7, "href=\"#") != 0) found.push_back(h.substr(p, 30));
@@ -93,7 +94,8 @@ rt::ReportData example_data() {
       s.simulations.push_back({f, rho_sim, 0.0, "sim " + std::to_string(100 + id)});
       rt::ExperimentReport e;
       e.id = id;
-      e.label = "A " + svg::format_fixed(amps_m[a] * 1e3, 1) + " mm, " + svg::format_fixed(f, 0) + " Hz";
+      e.label =
+          "A " + svg::format_fixed(amps_m[a] * 1e3, 1) + " mm, " + svg::format_fixed(f, 0) + " Hz";
       e.powder = "316L 30 µm";
       e.container = "C50 (D = 50 mm)";
       for (char axis : {'x', 'y', 'z'}) {
@@ -103,14 +105,18 @@ rt::ReportData example_data() {
         ar.settings = rt::AxisSettings{fi, a == 0 ? 40.0 : 80.0};
         ar.measured = rt::AxisMeasurement{{amps_m[a] * (axis == 'z' ? 1.0 : 0.8), 0.004e-3},
                                           {f + 0.01 * std::sin(f), 0.005},
-                                          {axis == 'x' ? 0.0 : axis == 'y' ? 1.571 : 0.3, 0.01}};
+                                          {axis == 'x'   ? 0.0
+                                           : axis == 'y' ? 1.571
+                                                         : 0.3,
+                                           0.01}};
         ar.motor_model_frequency_hz = fi * (1.0 - 0.035);
         ar.motor_model_slip = 0.035;
         e.axes.push_back(ar);
       }
       e.density_before = rt::Uncertain{0.452 + 0.001 * a, 0.004};
       e.density_after = rt::Uncertain{rho_exp, u};
-      e.simulated = rt::SimulatedDensities{rho_sim + 0.011, rho_sim, rho_sim - 0.012, rho_sim, 60.0 + 7.0 * f};
+      e.simulated = rt::SimulatedDensities{rho_sim + 0.011, rho_sim, rho_sim - 0.012, rho_sim,
+                                           60.0 + 7.0 * f};
       d.experiments.push_back(e);
       ++id;
     }
@@ -132,7 +138,8 @@ rt::ReportData example_data() {
       const double ts = i / 2000.0;
       t.t_s.push_back(ts);
       t.y_m.push_back(t.fit_offset_m +
-                      t.fit_amplitude_m * std::sin(2 * std::numbers::pi * t.fit_frequency_hz * ts + t.fit_phase_rad) +
+                      t.fit_amplitude_m * std::sin(2 * std::numbers::pi * t.fit_frequency_hz * ts +
+                                                   t.fit_phase_rad) +
                       noise(rng));
     }
     d.traces.push_back(t);
@@ -145,7 +152,8 @@ rt::ReportData example_data() {
   for (int i = 0; i <= 200; ++i) {
     const double dm = 8e-6 + 44e-6 * i / 200.0;
     p.model_diameter_m.push_back(dm);
-    p.model_pdf_per_m.push_back(std::exp(-0.5 * std::pow((dm - 30e-6) / 6e-6, 2)) / (6e-6 * std::sqrt(2 * std::numbers::pi)));
+    p.model_pdf_per_m.push_back(std::exp(-0.5 * std::pow((dm - 30e-6) / 6e-6, 2)) /
+                                (6e-6 * std::sqrt(2 * std::numbers::pi)));
   }
   d.psds.push_back(p);
   return d;
@@ -156,20 +164,22 @@ std::filesystem::path build_dir() { return std::filesystem::path(RIGTWIN_BINARY)
 }  // namespace
 
 TEST(ReportSvg, NiceTicksAreOneTwoFiveStepsCoveringTheRange) {
-  const std::pair<double, double> ranges[] = {{0.0, 1.0},     {0.45, 0.58}, {5.0, 35.0},   {-3.7, 12.2},
-                                              {1e-6, 7e-6},   {0.0, 1e5},   {-0.02, -0.01}, {0.1234, 0.1236},
-                                              {2.0, 2.0},     {0.0, 0.0},   {17.0, 3.0},
-                                              {1e20, 1e20 + 1e5}, {-1e300, 1e300}};
+  const std::pair<double, double> ranges[] = {
+      {0.0, 1.0},  {0.45, 0.58},       {5.0, 35.0},      {-3.7, 12.2}, {1e-6, 7e-6},
+      {0.0, 1e5},  {-0.02, -0.01},     {0.1234, 0.1236}, {2.0, 2.0},   {0.0, 0.0},
+      {17.0, 3.0}, {1e20, 1e20 + 1e5}, {-1e300, 1e300}};
   for (const auto& [lo, hi] : ranges) {
     const svg::Ticks t = svg::nice_ticks(lo, hi);
     ASSERT_GE(t.values.size(), 2u) << lo << ".." << hi;
     EXPECT_LE(t.values.size(), 13u) << lo << ".." << hi;
     const double mantissa = t.step / std::pow(10.0, std::floor(std::log10(t.step) + 1e-12));
-    EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 || std::abs(mantissa - 5) < 1e-9)
+    EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 ||
+                std::abs(mantissa - 5) < 1e-9)
         << "step " << t.step << " for " << lo << ".." << hi;
     EXPECT_LE(t.values.front(), std::min(lo, hi) + 1e-12 * std::abs(lo));
     EXPECT_GE(t.values.back(), std::max(lo, hi) - 1e-12 * std::abs(hi));
-    for (std::size_t i = 1; i < t.values.size(); ++i) EXPECT_NEAR(t.values[i] - t.values[i - 1], t.step, 1e-9 * t.step);
+    for (std::size_t i = 1; i < t.values.size(); ++i)
+      EXPECT_NEAR(t.values[i] - t.values[i - 1], t.step, 1e-9 * t.step);
     // Every tick is a whole multiple of the step, so the labels are round numbers.
     for (double v : t.values) EXPECT_NEAR(v / t.step, std::round(v / t.step), 1e-6);
   }
@@ -196,7 +206,9 @@ TEST(ReportSvg, ChartSkipsNonFinitePointsAndHasOneMarkPerPoint) {
   c.y.title = "ρ (–)";
   svg::Series s;
   s.name = "exp";
-  s.points = {{5, 0.5, 0.01, "p1"}, {cNaN, 0.5, 0, "bad"}, {10, std::numeric_limits<double>::infinity(), 0, "bad"},
+  s.points = {{5, 0.5, 0.01, "p1"},
+              {cNaN, 0.5, 0, "bad"},
+              {10, std::numeric_limits<double>::infinity(), 0, "bad"},
               {15, 0.55, cNaN, "p2"}};
   c.series.push_back(s);
   svg::Series empty;
@@ -233,10 +245,12 @@ TEST(ReportHtml, ExampleHasNoExternalReferencesAndWellFormedPlots) {
   const auto blocks = series_blocks(html);
   EXPECT_EQ(blocks.size(), 4u + 5u + 2u * 2u + 2u);
   for (const std::string& b : blocks)
-    EXPECT_TRUE(b.find("<circle") != std::string::npos || b.find("<path") != std::string::npos) << b.substr(0, 80);
+    EXPECT_TRUE(b.find("<circle") != std::string::npos || b.find("<path") != std::string::npos)
+        << b.substr(0, 80);
   // Hover titles: every density point appears in both density figures.
   std::size_t points = 0;
-  for (const auto& a : d.sweeps[0].amplitudes) points += a.experiments.size() + a.simulations.size();
+  for (const auto& a : d.sweeps[0].amplitudes)
+    points += a.experiments.size() + a.simulations.size();
   EXPECT_GE(count(html, "<title>A = "), 2 * points);
   // Tables: one block per experiment, header and summary content.
   EXPECT_EQ(count(html, "<div class=\"exp\" id=\"exp-"), d.experiments.size());
@@ -268,7 +282,8 @@ TEST(ReportHtml, CallerTextIsEscapedEverywhere) {
 TEST(ReportHtml, EmptyDataRendersNotAvailableNotesAndNoNumbersOfNothing) {
   const std::string html = rt::render_report_html(rt::ReportData{});
   EXPECT_EQ(count(html, "<svg"), 0u);
-  // Summary, frequency, Gamma, traces, PSD, experiments: each says what is missing and how to add it.
+  // Summary, frequency, Gamma, traces, PSD, experiments: each says what is missing and how to add
+  // it.
   EXPECT_EQ(count(html, "<b>Not available:</b>"), 6u);
   EXPECT_EQ(count(html, "<b>How to add it:</b>"), 6u);
   EXPECT_FALSE(has_nan_or_inf(html));
@@ -313,7 +328,8 @@ TEST(ReportFigures, LargestGammaSpreadMatchesHandInterpolation) {
   ASSERT_TRUE(spread.has_value());
   const double gamma = g(1.0e-3, 20);
   EXPECT_NEAR(spread->gamma, gamma, 1e-12);
-  const double rho_small_a = 0.55 + (0.52 - 0.55) * (gamma - g(0.5e-3, 20)) / (g(0.5e-3, 30) - g(0.5e-3, 20));
+  const double rho_small_a =
+      0.55 + (0.52 - 0.55) * (gamma - g(0.5e-3, 20)) / (g(0.5e-3, 30) - g(0.5e-3, 20));
   EXPECT_NEAR(spread->density_high, rho_small_a, 1e-12);
   EXPECT_NEAR(spread->density_low, 0.48, 1e-12);
   EXPECT_DOUBLE_EQ(spread->amplitude_low_m, 1.0e-3);
@@ -337,8 +353,10 @@ TEST(ReportFigures, ExactSineHasZeroResidualAndPsdBinsHoldEverySample) {
   }
   const auto f = rt::trace_figure(t);
   ASSERT_TRUE(f.has_value());
-  EXPECT_NE(f->caption_html.find("RMS residual 0.0000 mm over 1000 samples"), std::string::npos) << f->caption_html;
-  EXPECT_NE(f->caption_html.find("first 0.200 s"), std::string::npos) << f->caption_html;  // 4 periods at 20 Hz
+  EXPECT_NE(f->caption_html.find("RMS residual 0.0000 mm over 1000 samples"), std::string::npos)
+      << f->caption_html;
+  EXPECT_NE(f->caption_html.find("first 0.200 s"), std::string::npos)
+      << f->caption_html;  // 4 periods at 20 Hz
 
   rt::PsdComparison p;
   for (int i = 0; i < 100; ++i) p.sample_diameters_m.push_back((20.0 + 0.1 * i) * 1e-6);
@@ -347,12 +365,14 @@ TEST(ReportFigures, ExactSineHasZeroResidualAndPsdBinsHoldEverySample) {
   // Sum the per-bar counts from the hover titles: every sample lands in exactly one bin.
   static const std::regex re("µm: ([0-9]+) particles");
   int total = 0;
-  for (std::sregex_iterator it(h->svg.begin(), h->svg.end(), re), end; it != end; ++it) total += std::stoi((*it)[1]);
+  for (std::sregex_iterator it(h->svg.begin(), h->svg.end(), re), end; it != end; ++it)
+    total += std::stoi((*it)[1]);
   EXPECT_EQ(total, 100);
 }
 
 // Writes build-<dir>/report-example.html and, where Debian's chromium is installed, renders it
-// headless and checks the screenshot is far from blank (a blank page compresses to a few kB).
+// headless and checks the screenshot is far from blank: measured with this chromium, a blank
+// 1200x2400 page gives a 13 kB PNG and the example page 330 kB; the bar is 60 kB.
 TEST(ReportHtml, ExamplePageWritesAndRendersInHeadlessChromium) {
   const std::filesystem::path html_path = build_dir() / "report-example.html";
   {
@@ -361,14 +381,23 @@ TEST(ReportHtml, ExamplePageWritesAndRendersInHeadlessChromium) {
     ASSERT_TRUE(out.good());
   }
   ASSERT_GT(std::filesystem::file_size(html_path), 20000u);
-  if (!std::filesystem::exists("/usr/bin/chromium")) GTEST_SKIP() << "no /usr/bin/chromium; wrote " << html_path;
+  {  // the fresh-database look: every section a "not available" note
+    std::ofstream empty(build_dir() / "report-empty.html");
+    rt::write_report_html(rt::ReportData{}, empty);
+    ASSERT_TRUE(empty.good());
+  }
+  if (!std::filesystem::exists("/usr/bin/chromium"))
+    GTEST_SKIP() << "no /usr/bin/chromium; wrote " << html_path;
   const std::filesystem::path png = build_dir() / "report-example.png";
   const std::filesystem::path profile = build_dir() / "report-chromium-profile";
   std::filesystem::remove(png);
-  const std::string cmd = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-                          "--disable-component-update --disable-sync --no-first-run --hide-scrollbars "
-                          "--user-data-dir=" + profile.string() + " --screenshot=" + png.string() +
-                          " --window-size=1200,2400 file://" + html_path.string() + " >/dev/null 2>&1";
+  const std::string cmd =
+      "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
+      "--disable-background-networking "
+      "--disable-component-update --disable-sync --no-first-run --hide-scrollbars "
+      "--user-data-dir=" +
+      profile.string() + " --screenshot=" + png.string() + " --window-size=1200,2400 file://" +
+      html_path.string() + " >/dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   ASSERT_TRUE(std::filesystem::exists(png));
   EXPECT_GT(std::filesystem::file_size(png), 60000u);

@@ -1,0 +1,88 @@
+// `rigtwin sim run|check` through the real binary (tests/app/run_cli.hpp): a small settle scene
+// runs and prints the --json summary with units; its checkpoint restarts a second run; a bad
+// scene exits 2 naming the file, line and key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "run_cli.hpp"
+
+namespace rigtwin::test {
+namespace {
+
+const std::filesystem::path cData = std::filesystem::path(RIGTWIN_SOURCE_DIR) / "tests" / "app" / "data";
+
+TEST(CliSim, RunPrintsTheJsonSummaryWithUnits) {
+  TempDir out;
+  const CliResult r = run_cli({"-q", "sim", "run", (cData / "sim_small_settle.toml").string(), "--json", "--out",
+                               out.path.string(), "--threads", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["particles"], 150);
+  EXPECT_EQ(j["steps"], 5000);
+  EXPECT_NEAR(j["simulated_time_s"].get<double>(), 0.01, 1e-12);
+  EXPECT_DOUBLE_EQ(j["dt_s"].get<double>(), 2e-6);
+  EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
+  EXPECT_GT(j["particle_steps_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["particles_lost"], 0);
+  EXPECT_LT(j["max_overlap_over_radius"].get<double>(), 0.1);
+  EXPECT_TRUE(j["kinetic_energy_j"].is_number());
+  // 300 um steel with gamma = 0 cannot stick: "auto" adhesion is skipped and says why.
+  bool adhesion_skipped = false;
+  for (const auto& t : j["physics_skipped"]) {
+    if (t["term"] == "adhesion") adhesion_skipped = t["reason"].get<std::string>().find("Bond") != std::string::npos;
+  }
+  EXPECT_TRUE(adhesion_skipped) << j["physics_skipped"].dump();
+  EXPECT_EQ(j["measurements"]["slabs"].size(), 1u);
+  EXPECT_TRUE(j["measurements"]["slabs"][0]["packing_fraction"].is_number());
+  EXPECT_TRUE(j["measurements"]["bulk_eq8"]["packing_density"].is_number());
+  EXPECT_TRUE(j["measurements"]["coordination_number"].is_number());
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "settled.ckpt"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "series.csv"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "dump.lammpstrj"));
+
+  // A second scene continues from the checkpoint.
+  const auto scene2 = out.path / "continue.toml";
+  {
+    std::ifstream in(cData / "sim_small_settle.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    text.replace(text.find("method = \"random\"\nseed = 5"), 26, "method = \"checkpoint\"\npath = \"settled.ckpt\"");
+    text.replace(text.find("checkpoint = \"settled.ckpt\""), 27, "");
+    std::ofstream o(scene2);
+    o << text;
+  }
+  const CliResult r2 = run_cli({"-q", "sim", "run", scene2.string(), "--json"});
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  const auto j2 = nlohmann::json::parse(r2.out);
+  EXPECT_EQ(j2["steps"], 5000);
+  EXPECT_NEAR(j2["stages"][0]["start_time_s"].get<double>(), 0.01, 1e-12);
+}
+
+TEST(CliSim, CheckValidatesWithoutRunning) {
+  const CliResult r = run_cli({"sim", "check", (cData / "sim_small_settle.toml").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(j["insertion"], "random");
+}
+
+TEST(CliSim, BadSceneExitsTwoNamingTheKey) {
+  const auto path = (cData / "sim_bad_key.toml").string();
+  for (const char* sub : {"check", "run"}) {
+    const CliResult r = run_cli({"sim", sub, path});
+    EXPECT_EQ(r.exit_code, 2) << sub;
+    EXPECT_NE(r.err.find("sim_bad_key.toml:25: stages[1].motion.z.frequency_hz"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("expected a number > 0 (Hz)"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  const CliResult missing = run_cli({"sim", "run", "/nonexistent/scene.toml"});
+  EXPECT_EQ(missing.exit_code, 2);
+  const CliResult threads = run_cli({"sim", "run", (cData / "sim_small_settle.toml").string(), "--threads", "0"});
+  EXPECT_EQ(threads.exit_code, 2);
+  EXPECT_NE(threads.err.find("--threads"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rigtwin::test

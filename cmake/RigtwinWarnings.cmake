@@ -1,11 +1,12 @@
 # rigtwin_target_defaults(<target>): the project's warning set, applied to every
 # first-party target. Warnings become errors with -DRIGTWIN_WERROR=ON (CI presets).
 # -Wnull-dereference is left out: GCC 12 at -O3 reports false positives inside libstdc++
-# (stl_construct.h), which -Werror would turn into failed builds.
+# (stl_construct.h), which -Werror would turn into failed builds; -Wrestrict likewise fires falsely
+# on std::string concatenation at -O3 (GCC bug 105329), so it is switched off.
 function(rigtwin_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+    -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough -Wno-restrict)
   if(RIGTWIN_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -108,7 +108,7 @@ void run_density(const DensityArgs& a) {
                            r.packing_density, r.standard_uncertainty);
   for (const auto& [key, value] : j.items()) {
     if (key == "packing_density" || key == "standard_uncertainty") continue;
-    std::cout << fmt::format("{:<24} {}\n", key, value.get<double>());
+    std::cout << fmt::format("{:<24} {:.10g}\n", key, value.get<double>());
   }
 }
 

@@ -78,7 +78,7 @@ void run_motor(const MotorArgs& a) {
     print_json(j);
     return;
   }
-  for (const auto& [key, value] : j.items()) std::cout << fmt::format("{:<24} {}\n", key, value.get<double>());
+  for (const auto& [key, value] : j.items()) std::cout << fmt::format("{:<24} {:.10g}\n", key, value.get<double>());
 }
 
 // "30:28.5,40:38.1": inverter Hz ':' measured Hz, pairs separated by commas or spaces.
@@ -122,7 +122,7 @@ void run_fit(const FitArgs& a) {
   }
   for (const auto& [key, value] : j.items()) {
     if (value.is_number()) {
-      std::cout << fmt::format("{:<26} {}\n", key, value.get<double>());
+      std::cout << fmt::format("{:<26} {:.10g}\n", key, value.get<double>());
     } else {
       std::cout << fmt::format("{:<26} n/a\n", key);
     }

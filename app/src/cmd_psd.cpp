@@ -141,8 +141,10 @@ void print_stats(const nlohmann::ordered_json& j, bool json) {
   for (const auto& [key, value] : j.items()) {
     if (value.is_string()) {
       fmt::print("{:<14} {}\n", key, value.get<std::string>());
+    } else if (value.is_number_unsigned()) {
+      fmt::print("{:<14} {}\n", key, value.get<std::uint64_t>());
     } else {
-      fmt::print("{:<14} {}\n", key, value.get<double>());
+      fmt::print("{:<14} {:.10g}\n", key, value.get<double>());
     }
   }
 }

@@ -7,12 +7,15 @@
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include <fmt/format.h>
 

@@ -72,7 +72,8 @@ void LogWriter::write_row(std::int64_t inTick, const double* inValues_m) {
   mLine += format_time(inTick, mResolution_s);
   for (std::size_t c = 0; c < mChannels.size(); ++c) {
     mLine += ',';
-    if (std::isfinite(inValues_m[c])) append_double(mLine, inValues_m[c] * 1e3, 10);  // m -> mm
+    const double v_mm = inValues_m[c] * 1e3 + 0.0;  // m -> mm; + 0.0 turns -0 into 0
+    if (std::isfinite(v_mm)) append_double(mLine, v_mm, 10);
   }
   mLine += '\n';
   mOut << mLine;

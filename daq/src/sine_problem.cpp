@@ -48,6 +48,14 @@ SineProblem::SineProblem(std::span<const double> t_s, std::span<const double> y,
   mSpan_s = mT.back() - mT.front();
   mTau.resize(mT.size());
   for (std::size_t i = 0; i < mT.size(); ++i) mTau[i] = mT[i] - mCentre_s;
+  // Uniform to 1e-10 of the interval (tick-based logs are, up to rounding): the basis may then
+  // be built by rotation. Gaps (skipped NaN) break uniformity and use the direct path.
+  const double dt = mSpan_s / static_cast<double>(mT.size() - 1);
+  bool uniform = dt > 0.0;
+  for (std::size_t i = 1; uniform && i < mT.size(); ++i) {
+    uniform = std::abs((mT[i] - mT[i - 1]) - dt) <= 1e-10 * dt;
+  }
+  mUniformDt_s = uniform ? dt : 0.0;
   mUse.assign(mT.size(), 1);
   mUsed = mT.size();
   mSin.resize(mT.size());
@@ -63,10 +71,28 @@ double SineProblem::used_span_s() const {
 
 void SineProblem::ensure_basis(double omega) {
   if (omega == mBasisOmega) return;
-  for (std::size_t i = 0; i < mTau.size(); ++i) {
-    const double x = omega * mTau[i];
-    mSin[i] = std::sin(x);
-    mCos[i] = std::cos(x);
+  const std::size_t n = mTau.size();
+  if (mUniformDt_s > 0.0) {
+    // Uniform time stamps: rotate by omega dt between exact anchors every 64 samples (the
+    // rounding drift over 64 rotations is ~1e-14, far below any noise), ~10x cheaper than
+    // sin and cos per sample. This dominates the fit's cost on long records.
+    const double cr = std::cos(omega * mUniformDt_s), sr = std::sin(omega * mUniformDt_s);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i % 64 == 0) {
+        const double x = omega * mTau[i];
+        mSin[i] = std::sin(x);
+        mCos[i] = std::cos(x);
+      } else {
+        mSin[i] = mSin[i - 1] * cr + mCos[i - 1] * sr;
+        mCos[i] = mCos[i - 1] * cr - mSin[i - 1] * sr;
+      }
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = omega * mTau[i];
+      mSin[i] = std::sin(x);
+      mCos[i] = std::cos(x);
+    }
   }
   mBasisOmega = omega;
 }

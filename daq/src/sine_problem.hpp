@@ -55,6 +55,7 @@ class SineProblem {
   double mMean = 0.0;
   double mCentre_s = 0.0;
   double mSpan_s = 0.0;
+  double mUniformDt_s = 0.0;  // > 0: the finite samples are uniformly spaced by this
   std::size_t mMissing = 0;
   std::size_t mUsed = 0;
 };

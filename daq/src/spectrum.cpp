@@ -106,7 +106,51 @@ SpectralPeak estimate_spectral_peak(std::span<const double> t_s, std::span<const
   return estimate_spectral_peak(make_uniform(t_s, y));
 }
 
+namespace {
+SpectralPeak hann_peak(const UniformSeries& series);
+}  // namespace
+
 SpectralPeak estimate_spectral_peak(const UniformSeries& series) {
+  // Long records: the full-resolution FFT of 10^5..10^6 points costs tens of ms and almost all
+  // of it is spent far above the line. A coarse FFT of 2^14 samples from the middle (where a
+  // motor run is most likely steady) finds the line to ~fs/2^14; the record is then averaged in
+  // blocks of D samples (Nyquist kept at >= 8x the coarse line) and the decimated full-length
+  // record gives the full 1/T resolution. Block means shift no frequency; they attenuate the
+  // line by sinc(f D dt) <= 1 %, corrected below.
+  constexpr std::size_t kCoarse = 16384;
+  if (series.values.size() > 4 * kCoarse) {
+    UniformSeries mid;
+    mid.dt_s = series.dt_s;
+    const std::size_t start = (series.values.size() - kCoarse) / 2;
+    mid.values.assign(series.values.begin() + static_cast<std::ptrdiff_t>(start),
+                      series.values.begin() + static_cast<std::ptrdiff_t>(start + kCoarse));
+    const SpectralPeak coarse = hann_peak(mid);
+    const double d_real = 1.0 / (16.0 * coarse.frequency_hz * series.dt_s);
+    const std::size_t d = d_real >= 2.0 && d_real < 1e6 ? static_cast<std::size_t>(d_real) : 1;
+    if (d >= 2 && series.values.size() / d >= 64) {
+      UniformSeries dec;
+      dec.dt_s = series.dt_s * static_cast<double>(d);
+      dec.t0_s = series.t0_s + 0.5 * static_cast<double>(d - 1) * series.dt_s;
+      dec.resampled = series.resampled;
+      dec.values.resize(series.values.size() / d);
+      for (std::size_t k = 0; k < dec.values.size(); ++k) {
+        double sum = 0.0;
+        for (std::size_t i = k * d; i < (k + 1) * d; ++i) sum += series.values[i];
+        dec.values[k] = sum / static_cast<double>(d);
+      }
+      SpectralPeak p = hann_peak(dec);
+      const double x = model::kPi * p.frequency_hz * series.dt_s * static_cast<double>(d);
+      // Block mean of D samples: gain |sin(x)/(D sin(x/D))| at x = pi f D dt.
+      const double gain = std::abs(std::sin(x) / (static_cast<double>(d) * std::sin(x / static_cast<double>(d))));
+      if (gain > 0.0) p.amplitude /= gain;
+      return p;
+    }
+  }
+  return hann_peak(series);
+}
+
+namespace {
+SpectralPeak hann_peak(const UniformSeries& series) {
   if (series.values.size() < 8 || !(series.dt_s > 0.0)) {
     throw InputError(kWhere, "need at least 8 uniformly spaced samples, got " +
                                  std::to_string(series.values.size()));
@@ -157,5 +201,6 @@ SpectralPeak estimate_spectral_peak(const UniformSeries& series) {
   p.resampled = series.resampled;
   return p;
 }
+}  // namespace
 
 }  // namespace rigtwin::daq

@@ -41,10 +41,10 @@ constexpr std::array<Material, 6> cCatalogue{{
      "density 4.43 g/cm^3, Y 114 GPa, nu 0.34: ASM Handbook (Ti-6Al-4V, annealed); gamma 0.1 "
      "mJ/m^2 measured for AM powder: Meier et al., Powder Technol. 343, 855 (2019); friction and e "
      "assumed as the seed paper's set"},
-    {"17-4PH", 7780.0, 197e9, 0.27, cMetalPowderSurfaceEnergy, cPaperSliding, cPaperRolling,
+    {"17-4PH", 7800.0, 197e9, 0.27, cMetalPowderSurfaceEnergy, cPaperSliding, cPaperRolling,
      cPaperRestitution,
-     "17-4PH (H900): density 7.78 g/cm^3, Y 197 GPa, nu 0.27: AK Steel 17-4PH product data "
-     "bulletin; friction, e and gamma assumed as for 316L"},
+     "17-4PH: density ~7.8 g/cm^3, Y ~197 GPa (28.5e6 psi), nu 0.27: typical producer data-sheet "
+     "values (e.g. AK Steel 17-4 PH bulletin); friction, e and gamma assumed as for 316L"},
     {"AlSi10Mg", 2670.0, 70e9, 0.33, cMetalPowderSurfaceEnergy, cPaperSliding, cPaperRolling,
      cPaperRestitution,
      "AlSi10Mg: density 2.67 g/cm^3, Y 70 GPa, nu 0.33: typical cast-alloy values (EN AC-43000, "

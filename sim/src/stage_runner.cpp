@@ -186,9 +186,10 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
       done += n;
       const double t = sim->time_s();
       const KineticEnergy ke = sim->kinetic_energy();
-      const bool want_phi = (series && t >= next_series) || (st.density_tolerance > 0.0);
+      const bool series_due = series && t >= next_series - 0.5 * dt;
+      const bool want_phi = series_due || st.density_tolerance > 0.0;
       const double phi = want_phi ? peer_phi(*sim, s, b.mean_diameter_m) : std::numeric_limits<double>::quiet_NaN();
-      if (series && t >= next_series - 0.5 * dt) {
+      if (series_due) {
         const Vec3 d = sim->config().motion.displacement(t);
         const double np = static_cast<double>(sim->particles().size());
         series->row({t, static_cast<double>(k), ke.total_j(), ke.rotational_j, static_cast<double>(sim->contact_count()),

@@ -11,6 +11,9 @@
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <iterator>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "rigtwin/db/schema.hpp"

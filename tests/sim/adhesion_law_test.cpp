@@ -44,7 +44,8 @@ PairGeometry at_overlap(double inXi) {
 }
 
 // Normal force (positive repulsive) on the pair.
-double normal_force(const Jkr::Result& r) { return -r.force_i.x; }
+template <class R>
+double normal_force(const R& r) { return -r.force_i.x; }
 
 TEST(JkrAdhesion, PullOffForceAndBreakingOverlap) {
   const auto p = Jkr::make_params(material());
@@ -134,7 +135,9 @@ TEST(AutoAdhesion, SkipsWhenBondNumberIsSmallAndSaysSo) {
   s2.add(test::sphere(1, {0, 0, 0}, {}, 15e-6));
   Simulation sim2(cfg, std::move(s2));
   for (const auto& t : sim2.physics_terms()) {
-    if (t.name == "adhesion") EXPECT_TRUE(t.active) << t.reason;
+    if (t.name == "adhesion") {
+      EXPECT_TRUE(t.active) << t.reason;
+    }
   }
 }
 

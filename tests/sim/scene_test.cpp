@@ -97,7 +97,8 @@ TEST(Scene, BadValuesNameTheKeyAndWhatWasExpected) {
             std::string::npos);
   // A PSD rejected by model/psd names the psd table.
   std::string bad = cBase;
-  bad.replace(bad.find("kind = \"mono\"\ndiameter_m = 300e-6"), 34, "kind = \"gaussian\"\nmean_m = 3e-4\nstd_m = 1e-4\ncut_sigmas = 5");
+  bad.replace(bad.find("kind = \"mono\"\ndiameter_m = 300e-6"), 33,
+              "kind = \"lognormal\"\ngeometric_mean_m = 3e-4\ngeometric_std = 0.5");
   EXPECT_NE(error_of(bad).find("particles.psd"), std::string::npos) << error_of(bad);
 }
 

@@ -37,8 +37,26 @@ function(rigtwin_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
+  # gtest_discover_tests flattens a list value inside PROPERTIES, so only the first label of a
+  # list would reach CTest. Hence: the kind label (unit, long or stress — the one the default
+  # suite filters on) goes on each discovered test; every other label (module, physics, io,
+  # cli ...) goes on the test directory, which CTest applies to all tests in it.
+  set(kind "")
+  foreach(label IN LISTS ARG_LABELS)
+    if(label MATCHES "^(unit|long|stress)$")
+      if(kind)
+        message(FATAL_ERROR "${name}: give one of unit/long/stress, got '${ARG_LABELS}'")
+      endif()
+      set(kind ${label})
+    else()
+      set_property(DIRECTORY APPEND PROPERTY LABELS ${label})
+    endif()
+  endforeach()
+  if(NOT kind)
+    set(kind unit)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS ${kind} TIMEOUT ${ARG_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
 endfunction()

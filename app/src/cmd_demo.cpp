@@ -207,7 +207,7 @@ void run_demo(const DemoArgs& a) {
   for (const auto& r : readings) {
     if (r.label != "ecc40-15hz" && r.label != "ecc40-25hz" && r.label != "ecc70-20hz") continue;
     const double a_mm = demo_amplitude_m(r.setting) * 1e3;
-    plan.push_back({r.label, fmt::format("virtual:?channels=top.x,top.z&fx={0}&fz={0}&ax_mm={1}&az_mm={1}"
+    plan.push_back({r.label, fmt::format("virtual:?channels=top.x,top.z&fx={0}&fz={0}&ax_mm={1:.6g}&az_mm={1:.6g}"
                                          "&noise_mm=0.002&rate_hz=2000&duration_s={2}&ramp_up_s=0.3&seed=7",
                                          r.inverter_hz, a_mm, a.record_s)});
   }

@@ -137,10 +137,7 @@ VirtualSource::VirtualSource(SourceUri inUri) : mUri(std::move(inUri)), mRig(vir
   mBlockRows = static_cast<std::size_t>(rows);
 }
 
-void VirtualSource::start() {
-  mStopped = false;
-  mWallStart = std::chrono::steady_clock::now();
-}
+void VirtualSource::start() { mStopped = false; }
 
 ReadBatch VirtualSource::read(std::chrono::milliseconds timeout) {
   ReadBatch out;
@@ -150,6 +147,12 @@ ReadBatch VirtualSource::read(std::chrono::milliseconds timeout) {
   }
   std::size_t rows = mBlockRows;
   if (mSpeed) {  // paced: only the samples whose time has come, waiting up to the timeout
+    // The clock starts at the first read, not at start(): a recorder opens its database in
+    // between, and sample 0 should leave when it is asked for.
+    if (!mPacing) {
+      mPacing = true;
+      mWallStart = std::chrono::steady_clock::now();
+    }
     const auto& c = mRig.config();
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     auto due = [&](std::int64_t sample) {

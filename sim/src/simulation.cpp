@@ -356,7 +356,8 @@ Simulation::Simulation(EngineConfig inConfig, ParticleStore inParticles, bool in
     for (std::size_t i = 0; i < s.p.size(); ++i) pe += s.p.masses()[i] * g * (-dot(gd, s.p.positions()[i]) - hmin);
     const double vw = 2.0 * s.cfg.motion.peak_speed();
     s.energy_budget = s.kinetic().total_j() + pe + 0.5 * s.p.total_mass() * vw * vw +
-                      s.p.total_mass() * g * 2.0 * s.p.max_radius() + 1e-30;
+                      s.p.total_mass() * g * 2.0 * s.p.max_radius() +
+                      0.5 * s.p.total_mass() * 0.1 * 0.1;  // floor: 0.1 m/s, e.g. adhesion without gravity
   }
   s.update_walls(s.time);
   s.rebuild();

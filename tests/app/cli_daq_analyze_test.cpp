@@ -135,7 +135,8 @@ TEST(CliDaqAnalyze, KnownFrequencyUsesTheThreeParameterFit) {
   const auto r = run_cli({"daq", "analyze", "--log", log, "--channels", "top.z", "--known-frequency-hz",
                           std::to_string(kF), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto& z = channel(nlohmann::json::parse(r.out), "top.z");
+  const auto j = nlohmann::json::parse(r.out);  // keep the document alive: channel() returns into it
+  const auto& z = channel(j, "top.z");
   EXPECT_EQ(z.at("method"), "three-parameter");
   EXPECT_NEAR(z.at("phase_rad").get<double>(), -1.0, 1e-3);
   EXPECT_EQ(z.at("frequency_u_hz").get<double>(), 0.0);

@@ -48,7 +48,8 @@ TEST(CliSim, RunPrintsTheJsonSummaryWithUnits) {
   {
     std::ifstream in(cData / "sim_small_settle.toml");
     std::string text((std::istreambuf_iterator<char>(in)), {});
-    text.replace(text.find("method = \"random\"\nseed = 5"), 26, "method = \"checkpoint\"\npath = \"settled.ckpt\"");
+    text.replace(text.find("method = \"random\"\nseed = 5\nsolid_fraction = 0.2"), 47,
+                 "method = \"checkpoint\"\npath = \"settled.ckpt\"");
     text.replace(text.find("checkpoint = \"settled.ckpt\""), 27, "");
     std::ofstream o(scene2);
     o << text;

@@ -44,6 +44,7 @@ diameter_m = 300e-6
 [insertion]
 method = "random"
 seed = 11
+solid_fraction = 0.2
 [[stages]]
 kind = "settle"
 max_time_s = 0.04
@@ -81,16 +82,16 @@ TEST(BuildScene, RandomInsertionIsNonOverlappingInsideAndReproducible) {
     vsolid += 4.0 / 3.0 * std::numbers::pi * r[i] * r[i] * r[i];
     ztop = std::max(ztop, pos[i].z + r[i]);
   }
-  // The insertion region is filled to a solid fraction of 0.30 (gen_init.py's rule).
+  // The insertion region is filled to the requested solid fraction (gen_init.py's rule).
   const double rin = rc - 0.05 * 300e-6;
-  EXPECT_NEAR(vsolid / (std::numbers::pi * rin * rin * ztop), 0.30, 0.02);
-  EXPECT_DOUBLE_EQ(a.mean_diameter_m, 300e-6);
+  EXPECT_NEAR(vsolid / (std::numbers::pi * rin * rin * ztop), 0.20, 0.015);
+  EXPECT_NEAR(a.mean_diameter_m, 300e-6, 1e-16);  // a mean of 500 equal values
   EXPECT_EQ(a.config.walls.size(), 2u);  // side and floor, no lid
 }
 
 TEST(BuildScene, TooDenseInsertionFailsClearly) {
   std::string t = scene_text(200);
-  t.replace(t.find("seed = 11"), 9, "seed = 11\nsolid_fraction = 0.5\nmax_attempts = 5");
+  t.replace(t.find("solid_fraction = 0.2"), 20, "solid_fraction = 0.5\nmax_attempts = 5");
   const SceneSpec s = parse_scene(t, "t.toml", cData);
   try {
     (void)build_scene(s);
@@ -103,7 +104,8 @@ TEST(BuildScene, TooDenseInsertionFailsClearly) {
 
 TEST(BuildScene, DataFileInsertionReadsThePeerFile) {
   std::string t = scene_text(1);
-  t.replace(t.find("method = \"random\"\nseed = 11"), 27, "method = \"data_file\"\npath = \"gauss_n1500_dc4p5mm.data\"");
+  t.replace(t.find("method = \"random\"\nseed = 11\nsolid_fraction = 0.2"), 48,
+            "method = \"data_file\"\npath = \"gauss_n1500_dc4p5mm.data\"");
   const SceneSpec s = parse_scene(t, "t.toml", cData);
   const BuiltScene b = build_scene(s);
   ASSERT_EQ(b.particles.size(), 1500u);
@@ -137,7 +139,9 @@ TEST(RunScene, SmallSettleEndToEnd) {
   ASSERT_EQ(f.size(), 300u);
   const PeerRegionResult p = peer_packing_fraction({f.x_m, f.y_m, f.z_m, f.radius_m}, 1.5e-3, 0.0, 300e-6);
   ASSERT_TRUE(r.measurements.peer.has_value());
-  if (std::isfinite(p.packing_fraction)) EXPECT_NEAR(p.packing_fraction, r.measurements.peer->packing_fraction, 1e-12);
+  if (std::isfinite(p.packing_fraction)) {
+    EXPECT_NEAR(p.packing_fraction, r.measurements.peer->packing_fraction, 1e-12);
+  }
   for (const char* name : {"series.csv", "particles_final.vtk", "container_final.vtk", "particles_final.csv"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out.path / name)) << name;
   }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/build.hpp"
@@ -17,7 +18,7 @@
 namespace rigtwin::sim {
 namespace {
 
-// 400 spheres poured into a 3 mm cylinder: after 3000 steps they are colliding with each
+// 400 spheres poured into a 3 mm cylinder: after 6000 steps they are colliding with each
 // other and the floor, so the contact history (tangential springs, rolling) is live.
 const char* cScene = R"(
 [[materials]]
@@ -45,7 +46,7 @@ std_m = 30e-6
 [insertion]
 method = "random"
 seed = 3
-solid_fraction = 0.3
+solid_fraction = 0.2
 [[stages]]
 kind = "settle"
 max_time_s = 0.01
@@ -68,7 +69,7 @@ bool bitwise_equal(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, si
 
 TEST(Checkpoint, RestartContinuesBitForBit) {
   const SceneSpec scene = parse_scene(cScene, "ckpt.toml", ".");
-  const std::int64_t n = 1500;
+  const std::int64_t n = 6000;  // 12 ms: the lowest particles have landed and collide
   BuiltScene b1 = build_scene(scene);
   BuiltScene b2 = build_scene(scene);
   Simulation whole(b1.config, std::move(b1.particles));
@@ -135,7 +136,9 @@ TEST(Checkpoint, RefusesCorruptTruncatedAndForeignFiles) {
   std::string bytes;
   {
     std::ifstream in(f.path, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
+    std::ostringstream all;
+    all << in.rdbuf();
+    bytes = all.str();
   }
   auto expect_refused = [&](const std::string& content, const std::string& why) {
     {

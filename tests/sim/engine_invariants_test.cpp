@@ -101,12 +101,12 @@ EngineConfig bed_config() {
 
 TEST(EngineDeterminism, OneAndTwoThreadsGiveTheSameBits) {
   EngineConfig cfg = bed_config();
-  ParticleStore bed = test::random_bed(800, 2e-3, 8e-3, 7);
+  ParticleStore bed = test::random_bed(800, 2e-3, 3.2e-3, 7);
   Simulation one(cfg, bed);
   cfg.threads = 2;
   Simulation two(cfg, bed);
-  one.step(600);
-  two.step(600);
+  one.step(6000);
+  two.step(6000);
   ASSERT_GT(one.contact_count(), 100u);
   const auto a = positions_by_id(one), b = positions_by_id(two);
   ASSERT_EQ(a.size(), b.size());
@@ -117,17 +117,17 @@ TEST(EngineDeterminism, OneAndTwoThreadsGiveTheSameBits) {
 
 TEST(EngineDeterminism, RestartContinuesBitForBit) {
   EngineConfig cfg = bed_config();
-  ParticleStore bed = test::random_bed(500, 2e-3, 6e-3, 11);
+  ParticleStore bed = test::random_bed(500, 2e-3, 2.2e-3, 11);
   Simulation full(cfg, bed);
-  full.step(700);
+  full.step(12000);
   Simulation first(cfg, bed);
-  first.step(350);
+  first.step(6000);  // the bed has landed: live contact history to carry
   // What a checkpoint keeps: the particle store (with F and T), time, step, contact history.
   ParticleStore saved = first.particles();
   Simulation resumed(cfg, std::move(saved), true);
   resumed.restore(first.time_s(), first.step_count(), first.contacts());
   ASSERT_GT(first.contacts().size(), 50u);
-  resumed.step(350);
+  resumed.step(6000);
   EXPECT_EQ(resumed.step_count(), full.step_count());
   const auto a = positions_by_id(full), b = positions_by_id(resumed);
   for (const auto& [id, x] : a) {
@@ -190,9 +190,12 @@ TEST(EngineTimeStep, AutomaticStepUsesRayleighAndSaysWhy) {
   ParticleStore s;
   s.add(test::sphere(1, {0, 0, 1e-3}, {}));
   Simulation sim(cfg, std::move(s));
-  // peers/README: T_R = 1.04e-5 s for d = 300 um, Y = 5e7 Pa.
-  EXPECT_NEAR(sim.dt_s(), 0.2 * 1.04e-5, 0.01 * 0.2 * 1.04e-5);
-  EXPECT_NE(sim.dt_reason().find("Rayleigh"), std::string::npos) << sim.dt_reason();
+  // peers/README: T_R = 1.04e-5 s for d = 300 um, Y = 5e7 Pa, so 0.2 t_R = 2.08e-6 s; the Hertz
+  // time at 1 m/s (2.56e-5 s) / 30 = 8.5e-7 s is smaller and wins.
+  EXPECT_LT(sim.dt_s(), 0.2 * 1.04e-5);
+  EXPECT_NEAR(sim.dt_s(), 8.53e-7, 0.01 * 8.53e-7);
+  EXPECT_NE(sim.dt_reason().find("contact-time limit"), std::string::npos) << sim.dt_reason();
+  EXPECT_NE(sim.dt_reason().find("t_R"), std::string::npos) << sim.dt_reason();
 }
 
 }  // namespace

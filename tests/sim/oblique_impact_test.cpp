@@ -24,6 +24,9 @@ Rebound impact(double inVn, double inVt, double inMu) {
   MaterialProps m = test::peer_material(0.5, inMu, 0.0);
   EngineConfig cfg = test::bare_config(m, hertz_contact_time(test::sphere_mass(), cR, test::y_star(), inVn) / 3000.0);
   cfg.model.tangential = TangentialModel::mindlin_history;
+  // Impulse theory assumes a repulsive normal force; the unclamped peer damping pulls slightly at
+  // the end of a contact, and mu |F_n| then adds friction impulse (17 % here), so clamp.
+  cfg.model.clamp_normal_force = true;
   add_cylinder_container(cfg, 1000 * cR, 0.0, std::nullopt);
   ParticleStore s;
   s.add(test::sphere(1, {0, 0, 1.001 * cR}, {inVt, 0, -inVn}));
@@ -59,8 +62,15 @@ TEST(ObliqueImpact, SmallAnglesStick) {
     const Rebound r = impact(vn, vt, mu);
     const double e = r.vn_out / vn;
     const double dvt = vt - r.vt_out;
-    EXPECT_LT(dvt, mu * (1.0 + e) * vn) << "tan = " << tan_angle;  // below the Coulomb bound
-    EXPECT_GT(dvt, 2.0 / 7.0 * vt * 0.95) << "tan = " << tan_angle;  // at least rolling without slip
+    EXPECT_LT(dvt, 0.9 * mu * (1.0 + e) * vn) << "tan = " << tan_angle;  // clearly below the Coulomb bound
+    // Angular impulse about the centre is R x the tangential impulse: omega R = (5/2) Delta v_t
+    // for a solid sphere, whatever the friction law (no rolling resistance here).
+    EXPECT_NEAR(r.omega_y * cR, 2.5 * dvt, 1e-3 * 2.5 * dvt) << "tan = " << tan_angle;
+    // Sticking: the slip of the contact point, v_t - omega R, is mostly arrested by separation.
+    // (Rolling without slip would be exactly Delta v_t = (2/7) v_t; a damped Mindlin spring
+    // leaves a small residual slip or reversal, Maw et al. 1976, so only "mostly" is checked.)
+    const double slip_out = r.vt_out - r.omega_y * cR;
+    EXPECT_LT(std::abs(slip_out), 0.15 * vt) << "tan = " << tan_angle;
   }
 }
 

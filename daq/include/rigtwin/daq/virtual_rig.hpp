@@ -104,6 +104,7 @@ class VirtualSource final : public SampleSource {
   std::optional<double> mSpeed;
   std::size_t mBlockRows = 4096;
   std::chrono::steady_clock::time_point mWallStart{};
+  bool mPacing = false;
   bool mStopped = false;
 };
 

@@ -3,8 +3,12 @@
 // (peers/README): a Mindlin spring k_t = 8 G* sqrt(R* xi) on the tangential displacement xi_t
 // accumulated over the contact's life, projected into the current tangent plane each step,
 // plus damping gamma_t v_t; Coulomb limit |F_t| <= mu |F_n| with F_n including its damping.
-// While sliding the spring is reset to sit on the limit and no damping is added (LIGGGHTS'
-// convention, which the peer comparison needs).
+// The limit applies to the TOTAL tangential force, spring plus damping (as LAMMPS GRANULAR
+// `tangential mindlin` checks it): when the trial force exceeds mu |F_n| it is scaled onto the
+// limit and the spring is reset to carry that force alone. LIGGGHTS checks only the
+// spring and adds damping below the limit, so at the onset of a fast sliding contact its total
+// can exceed mu |F_n| (9 % too much tangential impulse in Chung & Ooi's oblique impact test 4);
+// the peers' packings agree within 0.002 with either convention (peers/README).
 #include <cmath>
 
 #include "rigtwin/sim/contact/geometry.hpp"
@@ -37,20 +41,21 @@ struct MindlinTangential {
     Vec3 s = ioS.spring_m;
     s -= dot(s, inG.n) * inG.n;
     s += inG.dt_s * inG.vt_m_s;
-    Vec3 ft = -kt * s;
+    const double gamma = inP.damp_sqrt * std::sqrt(kt * inG.m_eff_kg) + inP.damp_lin_s * kt;
+    Vec3 ft = -kt * s - gamma * inG.vt_m_s;
     const double ft2 = norm2(ft);
     const double fmax = inP.mu * inLoad;
     if (ft2 > fmax * fmax) {
       if (kt > 0.0) {
         ft *= fmax / std::sqrt(ft2);
+        // The spring alone carries the Coulomb force while sliding (Luding 2008, Granular Matter
+        // 10:235): storing spring = limit + damping instead (LAMMPS) leaves a spring pointing
+        // the wrong way after fast sliding, which drives the contact once the slip slows.
         s = (-1.0 / kt) * ft;
       } else {
         ft = {};
         s = {};
       }
-    } else {
-      const double gamma = inP.damp_sqrt * std::sqrt(kt * inG.m_eff_kg) + inP.damp_lin_s * kt;
-      ft -= gamma * inG.vt_m_s;
     }
     ioS.spring_m = s;
     return ft;

@@ -9,6 +9,7 @@
 
 #include "input_checks.hpp"
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/gauss_legendre.hpp"
 #include "rigtwin/model/psd.hpp"
 
 namespace rigtwin::model {
@@ -17,44 +18,9 @@ namespace {
 
 constexpr std::size_t cGaussPoints = 20;
 
-struct GaussLegendre {
-  std::array<double, cGaussPoints> node{};
-  std::array<double, cGaussPoints> weight{};
-};
-
-// Nodes and weights on [-1, 1]: Newton on the Legendre polynomial P_n from the usual cosine
-// guess; converges to machine precision in a few steps.
-const GaussLegendre& gauss_legendre() {
-  static const GaussLegendre rule = [] {
-    GaussLegendre r;
-    constexpr int n = static_cast<int>(cGaussPoints);
-    for (int i = 0; i < n; ++i) {
-      double x = std::cos(3.14159265358979323846 * (i + 0.75) / (n + 0.5));
-      double dp = 1.0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1.0;
-        double p1 = x;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (x * p1 - p0) / (x * x - 1.0);
-        const double dx = p1 / dp;
-        x -= dx;
-        if (std::abs(dx) < 1e-16) break;
-      }
-      r.node[static_cast<std::size_t>(i)] = x;
-      r.weight[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
-    }
-    return r;
-  }();
-  return rule;
-}
-
 // Integral of f over [a, b] split into `panels` equal panels, 20-point Gauss-Legendre on each.
 double integrate(const std::function<double(double)>& f, double a, double b, std::size_t panels) {
-  const auto& gl = gauss_legendre();
+  const auto& gl = gauss_legendre<cGaussPoints>();
   const double h = (b - a) / static_cast<double>(panels);
   double sum = 0.0;
   for (std::size_t p = 0; p < panels; ++p) {

@@ -10,48 +10,13 @@
 
 #include "rigtwin/model/density.hpp"
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/gauss_legendre.hpp"
 
 namespace rigtwin::sim {
 namespace {
 
 constexpr double cPi = std::numbers::pi;
 constexpr std::size_t cGaussPoints = 24;
-
-struct GaussRule {
-  std::array<double, cGaussPoints> x{};
-  std::array<double, cGaussPoints> w{};
-};
-
-// Gauss-Legendre nodes and weights by Newton iteration on P_n (Abramowitz & Stegun 25.4.29).
-GaussRule make_gauss_rule() {
-  GaussRule g;
-  constexpr int n = static_cast<int>(cGaussPoints);
-  for (int i = 0; i < n; ++i) {
-    double x = std::cos(cPi * (i + 0.75) / (n + 0.5));
-    double dp = 1.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0;
-      double p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    g.x[static_cast<std::size_t>(i)] = x;
-    g.w[static_cast<std::size_t>(i)] = 2.0 / ((1.0 - x * x) * dp * dp);
-  }
-  return g;
-}
-
-const GaussRule& gauss_rule() {
-  static const GaussRule rule = make_gauss_rule();
-  return rule;
-}
 
 // Volume of the sphere slice between u0 and u1 (heights relative to its centre, |u| <= r).
 double slab_volume(double r, double u0, double u1) noexcept {
@@ -86,16 +51,16 @@ double segment_area(double rho, double d, double h) noexcept {
 // theta = m + h sin(pi t / 2) turns the (theta - theta_k)^{3/2} behaviour at the piece ends
 // (tangency of the two circles) into analytic functions of t.
 double lens_piece(double r, double radius, double s, double t0, double t1) noexcept {
-  const GaussRule& g = gauss_rule();
+  const auto& g = model::gauss_legendre<cGaussPoints>();
   const double m = 0.5 * (t0 + t1);
   const double h = 0.5 * (t1 - t0);
   double acc = 0.0;
   for (std::size_t k = 0; k < cGaussPoints; ++k) {
-    const double phase = 0.5 * cPi * g.x[k];
+    const double phase = 0.5 * cPi * g.node[k];
     const double th = m + h * std::sin(phase);
     const double rho = r * std::sin(th);
     if (rho <= 0.0) continue;
-    acc += g.w[k] * std::cos(phase) * disc_lens_area(rho, radius, s) * rho;
+    acc += g.weight[k] * std::cos(phase) * disc_lens_area(rho, radius, s) * rho;
   }
   return acc * h * 0.5 * cPi;
 }

@@ -1,10 +1,13 @@
 // `rigtwin daq analyze`: per-channel vibration estimates of a CSV log or a recorded sensor run
 // (issue 4 "Estimation"): the steady window, the IEEE 1057 four-parameter sine fit (or the
 // three-parameter fit at --known-frequency-hz), standard uncertainties, optional tracking over
-// --window-s windows and the comparison with the motor model (Eq. 2, slip).
+// --window-s windows and the comparison with the motor model (Eq. 2, slip). A sensor run linked
+// to an experiment is compared with that experiment's inverter settings, the rig's motor
+// nameplates and, where the rig has one, its eccentric calibration (unless --inverter-hz is given).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -15,6 +18,7 @@
 #include "db_cli.hpp"
 #include "rigtwin/daq/channel.hpp"
 #include "rigtwin/daq/vibration_estimate.hpp"
+#include "rigtwin/db/experiments.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::app {
@@ -31,6 +35,7 @@ struct ChannelResult {
   std::string channel;
   std::optional<daq::VibrationEstimate> estimate;
   std::optional<daq::MotorComparison> motor;
+  std::optional<daq::AmplitudeComparison> amplitude;
   std::vector<daq::TrackedEstimate> track;
   std::string error;
 };
@@ -69,6 +74,12 @@ nlohmann::json channel_json(const ChannelResult& r) {
                   {"difference_sigma", m.difference_sigma},
                   {"implied_slip", m.implied_slip},
                   {"implied_slip_u", m.implied_slip_u}};
+  }
+  if (r.amplitude) {
+    const auto& c = *r.amplitude;
+    j["eccentric"] = {{"setting", c.setting}, {"predicted_amplitude_mm", c.predicted_amplitude_m * kMm},
+                      {"difference_mm", c.difference_m * kMm}, {"relative_difference", c.relative_difference},
+                      {"difference_sigma", c.difference_sigma}};
   }
   if (!r.track.empty()) {
     nlohmann::json t = nlohmann::json::array();
@@ -110,6 +121,12 @@ void print_text(const AnalysisInput& in, const std::vector<ChannelResult>& resul
                                "{:+.4f} Hz ({:+.1f} u), implied slip {:.4f} ± {:.1e}\n",
                                m.inverter_frequency_hz, m.predicted_frequency_hz, m.difference_hz,
                                m.difference_sigma, m.implied_slip, m.implied_slip_u);
+    }
+    if (r.amplitude) {
+      const auto& c = *r.amplitude;
+      std::cout << fmt::format("          eccentric: setting {:g} -> calibrated {:.4f} mm, measured - calibrated "
+                               "{:+.4f} mm ({:+.1f} %)\n",
+                               c.setting, c.predicted_amplitude_m * kMm, c.difference_m * kMm, 100.0 * c.relative_difference);
     }
     for (const auto& e : r.track) {
       if (e.ok) {
@@ -178,6 +195,42 @@ void run_analyze(const AnalyzeArgs& a) {
   const AnalysisInput in = a.log.empty() ? load_analysis_run(a.db, parse_run_id(a.run)) : load_analysis_log(a.log);
   const std::vector<std::size_t> columns = select_channels(in, split_names(a.channels));
 
+  // The run's experiment, if any: per-axis inverter frequency and eccentric setting, the rig's
+  // motor per axis (Eq. 2) and its eccentric calibration. --inverter-hz overrides the experiment.
+  struct AxisContext {
+    std::optional<model::MotorModel> motor;
+    double inverter_hz = 0.0;
+    double setting = 0.0;
+  };
+  std::array<AxisContext, 3> axis_ctx{};
+  std::optional<model::EccentricCalibration> calibration;
+  if (inverter.empty() && in.experiment_id) {
+    with_db_errors([&] {
+      auto conn = open_db_for_read(a.db);
+      const db::Experiment e = db::get_experiment(conn, *in.experiment_id);
+      const auto rig = db::find_rig(conn, std::to_string(e.rig_id));
+      for (std::size_t ax = 0; ax < 3; ++ax) {
+        axis_ctx[ax].inverter_hz = e.inverter_frequency_hz[ax];
+        axis_ctx[ax].setting = e.eccentric_setting[ax];
+        if (!rig) continue;
+        for (const auto& m : rig->motors) {
+          if (m.axis == "xyz"[ax]) axis_ctx[ax].motor = model::MotorModel{{m.rated_speed_rpm, m.rated_frequency_hz}, 0.0};
+        }
+      }
+      if (rig && !rig->calibration.empty()) {
+        std::vector<model::EccentricMeasurement> points;
+        for (const auto& c : rig->calibration) {
+          points.push_back({c.setting, static_cast<model::Axis>(c.axis - 'x'), c.amplitude_m});
+        }
+        try {
+          calibration = model::fit_eccentric_calibration(points, rig->calibration.front().reference_load_kg);
+        } catch (const InputError& err) {
+          spdlog::warn("rig '{}': eccentric calibration unusable, no amplitude comparison: {}", rig->name, err.what());
+        }
+      }
+    });
+  }
+
   daq::VibrationEstimateOptions opt;
   opt.find_steady_window = !a.whole_record;
   std::vector<ChannelResult> results;
@@ -203,10 +256,20 @@ void run_analyze(const AnalyzeArgs& a) {
       } else {
         r.estimate = daq::estimate_vibration(in.t_s, y, opt);
       }
+      const auto ch = daq::parse_channel(r.channel);
+      const AxisContext& ctx = axis_ctx[static_cast<std::size_t>(ch->axis)];
       if (!inverter.empty()) {
-        const auto ch = daq::parse_channel(r.channel);
         const double f_inv = inverter.size() == 3 ? inverter[static_cast<std::size_t>(ch->axis)] : inverter[0];
         r.motor = daq::compare_with_motor(r.estimate->fit, f_inv, motor);
+      } else if (ctx.inverter_hz > 0.0) {
+        r.motor = daq::compare_with_motor(r.estimate->fit, ctx.inverter_hz, ctx.motor.value_or(motor));
+      }
+      if (calibration && ctx.inverter_hz > 0.0) {
+        try {
+          r.amplitude = daq::compare_with_calibration(r.estimate->fit, *calibration, ctx.setting, ch->axis);
+        } catch (const InputError& err) {
+          spdlog::warn("{}: no amplitude comparison: {}", r.channel, err.what());
+        }
       }
       if (window_s) r.track = daq::track_vibration(in.t_s, y, *window_s, opt.fit);
       if (r.estimate->fit.low_confidence) {

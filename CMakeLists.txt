@@ -1,6 +1,12 @@
 cmake_minimum_required(VERSION 3.25)
 project(rigtwin VERSION 0.1.0 DESCRIPTION "Digital twin and DAQ for a three-axis powder-vibration rig" LANGUAGES CXX)
 
+# ccache, when installed, makes rebuilds across build folders (presets) cheap; not required.
+find_program(RIGTWIN_CCACHE ccache)
+if(RIGTWIN_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${RIGTWIN_CCACHE}")
+endif()
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -37,6 +43,14 @@ endif()
 if(RIGTWIN_NATIVE)
   add_compile_options(-march=native)
 endif()
+if(RIGTWIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RIGTWIN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Libraries, one per top-level folder; dependencies run one way:
 #   model  <-  sim, daq, db  <-  app
@@ -46,6 +60,9 @@ add_subdirectory(daq)
 add_subdirectory(db)
 add_subdirectory(app)
 
+if(RIGTWIN_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(RIGTWIN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,0 +1,184 @@
+#!/usr/bin/env bash
+# rigtwin beside LIGGGHTS and LAMMPS on the peer scenes (shared/peer-scene.md; the peers' inputs
+# and tools are copied into bench/peers/), on this machine, from the same initial state, in
+# alternating order, and printed as one JSON document on stdout (progress on stderr).
+#
+#   bench/peers.sh [--scenes S1,S2] [--n 10000] [--rounds 1] [--codes rigtwin,liggghts,lammps]
+#                  [--threads 1] [--work DIR] [--s2-time-s 0.5]
+#
+# Per scene and code: wall time of the whole process, particle-steps per second over it (the
+# peers' own definition, peers/run.sh), and the packing fraction that peers/phi.py measures in
+# each code's final dump (the same tool for all three codes). Per scene: the ratio rigtwin/peer
+# of the median rates, and the spread of phi over the rounds.
+#
+# S2 starts, for every code, from that code's own settled S1 state (positions only), as run.sh
+# does; the S1 runs of the same round provide it, so S2 needs S1 in --scenes.
+# Runs are long (S1 at N = 10 000: about 3-4 min per peer run, S2 about 10 min) and belong to no
+# test suite. Installs liggghts, lammps, openmpi-bin and time with apt-get when they are missing.
+set -euo pipefail
+
+HERE=$(cd "$(dirname "$0")" && pwd)
+ROOT=$(cd "$HERE/.." && pwd)
+PEERS=$HERE/peers
+SCENES=S1,S2
+N=10000
+ROUNDS=1
+CODES=rigtwin,liggghts,lammps
+THREADS=1
+WORK=${WORK:-/tmp/rigtwin_peers}
+S2T=0.5
+RIGTWIN=${RIGTWIN:-$ROOT/build/rigtwin}
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --scenes) SCENES=$2; shift 2 ;;
+    --n) N=$2; shift 2 ;;
+    --rounds) ROUNDS=$2; shift 2 ;;
+    --codes) CODES=$2; shift 2 ;;
+    --threads) THREADS=$2; shift 2 ;;
+    --work) WORK=$2; shift 2 ;;
+    --s2-time-s) S2T=$2; shift 2 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    *) echo "peers.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+[[ $N =~ ^[0-9]+$ ]] && [ "$N" -ge 100 ] || { echo "peers.sh: --n must be an integer >= 100, got '$N'" >&2; exit 2; }
+[[ $ROUNDS =~ ^[0-9]+$ ]] && [ "$ROUNDS" -ge 1 ] || { echo "peers.sh: --rounds must be an integer >= 1" >&2; exit 2; }
+[ -x "$RIGTWIN" ] || { echo "peers.sh: $RIGTWIN not built (run scripts/run-demo.sh or cmake --build --preset ci)" >&2; exit 2; }
+case ",$SCENES," in *,S2,*) case ",$SCENES," in *,S1,*) ;; *) echo "peers.sh: S2 needs S1 in --scenes (it starts from S1's bed)" >&2; exit 2 ;; esac ;; esac
+
+need=()
+case ",$CODES," in *,liggghts,*) command -v liggghts >/dev/null || need+=(liggghts) ;; esac
+case ",$CODES," in *,lammps,*) command -v lmp >/dev/null || need+=(lammps) ;; esac
+[ -x /usr/bin/time ] || need+=(time)
+command -v mpirun >/dev/null || need+=(openmpi-bin)
+if [ ${#need[@]} -gt 0 ]; then
+  echo "peers.sh: installing ${need[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq >&2 && apt-get install -y -qq --no-install-recommends "${need[@]}" >&2
+fi
+
+mkdir -p "$WORK"
+RESULTS=$WORK/results.jsonl
+: > "$RESULTS"
+init=$WORK/init_mono_${N}_s12345.data
+[ -f "$init" ] || python3 "$PEERS/gen_init.py" "$N" "$init" --psd mono --seed 12345 --stl "$WORK/floor.stl" >&2
+
+wall_of() {  # seconds of "Elapsed (wall clock) time" in a /usr/bin/time -v file
+  python3 - "$1" <<'EOF'
+import sys
+for l in open(sys.argv[1]):
+    if "Elapsed (wall clock) time" in l:
+        s = 0.0
+        for x in l.split("):")[-1].strip().split(":"): s = s * 60 + float(x)
+        print("%.3f" % s)
+EOF
+}
+
+record() {  # record CODE SCENE ROUND STEPS WALL PHI RSS_KB
+  python3 - "$@" >> "$RESULTS" <<'EOF'
+import json, sys
+code, scene, rnd, steps, wall, phi, rss = sys.argv[1:8]
+n = int(sys.argv[8])
+print(json.dumps({"code": code, "scene": scene, "round": int(rnd), "particles": n, "steps": int(steps),
+                  "wall_s": float(wall), "particle_steps_per_s": n * int(steps) / float(wall),
+                  "phi": float(phi), "peak_rss_kb": int(rss)}))
+EOF
+}
+
+# rigtwin: the example scenes with the initial state and N of this run.
+run_rigtwin() {  # run_rigtwin SCENE ROUND
+  local scene=$1 rnd=$2 dir=$WORK/rigtwin_${1}_r$2 toml
+  mkdir -p "$dir"
+  toml=$dir/scene.toml
+  if [ "$scene" = S1 ]; then
+    sed -e "s#^path = .*#path = \"$init\"#" "$ROOT/examples/scenes/s1_settle.toml" > "$toml"
+  else
+    local settled=$WORK/settled_rigtwin_r${rnd}.data
+    python3 "$PEERS/phi.py" --todata "$WORK/rigtwin_S1_r${rnd}/final.dump" "$settled" >&2
+    # S2 from the settled bed: no settle stage, vibrate + rest as the peers.
+    python3 - "$ROOT/examples/scenes/s2_vibrate.toml" "$toml" "$settled" "$S2T" <<'EOF'
+import re, sys
+src, dst, data, t = sys.argv[1:5]
+text = open(src).read()
+text = re.sub(r'^path = .*$', 'path = "%s"' % data, text, flags=re.M)
+# drop the settle stage: the bed comes settled from S1
+text = re.sub(r'\[\[stages\]\]\nkind = "settle"\n(?:[^\[\n][^\n]*\n)*\n', '', text)
+cycles = round(float(t) * 30.0)
+text = re.sub(r'^cycles = .*$', 'cycles = %d' % cycles, text, flags=re.M)
+open(dst, "w").write(text)
+EOF
+  fi
+  /usr/bin/time -v "$RIGTWIN" sim run "$toml" --json --threads "$THREADS" --out "$dir" > "$dir/summary.json" 2> "$dir/time.txt" || {
+    echo "peers.sh: rigtwin failed on $scene, see $dir/time.txt" >&2; tail -5 "$dir/time.txt" >&2; exit 1; }
+  local steps phi wall rss
+  steps=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$dir/summary.json")
+  phi=$(python3 "$PEERS/phi.py" "$dir/final.dump" | sed -n 's/^phi=//p')
+  wall=$(wall_of "$dir/time.txt")
+  rss=$(grep 'Maximum resident set size' "$dir/time.txt" | awk '{print $NF}')
+  record rigtwin "$scene" "$rnd" "$steps" "$wall" "$phi" "$rss" "$N"
+}
+
+run_peer() {  # run_peer CODE SCENE ROUND
+  local code=$1 scene=$2 rnd=$3 line detail
+  local pw=$WORK/${code}_r$rnd
+  mkdir -p "$pw"
+  [ -f "$pw/$(basename "$init")" ] || cp "$init" "$pw/"
+  [ -f "$pw/floor.stl" ] || cp "$WORK/floor.stl" "$pw/"
+  local out
+  out=$(WORK=$pw NP=1 T=$([ "$scene" = S2 ] && echo "$S2T" || echo 0.20) bash "$PEERS/run.sh" "$code" "$scene" "$N" 2> "$pw/$scene.stderr")
+  line=$(echo "$out" | tail -1)
+  detail=$(echo "$out" | grep '^detail:' | tail -1)
+  local steps wall phi rss
+  steps=$(echo "$line" | sed -n 's/.*steps=\([0-9]*\).*/\1/p')
+  wall=$(echo "$line" | sed -n 's/.*wall_s=\([0-9.]*\).*/\1/p')
+  phi=$(echo "$line" | sed -n 's/.*phi=\([0-9.]*\).*/\1/p')
+  rss=$(echo "$detail" | sed -n 's/.*peak_rss_kB_per_rank=\([0-9]*\).*/\1/p')
+  [ -n "$wall" ] && [ -n "$phi" ] || { echo "peers.sh: could not read $code's result line: '$line'" >&2; exit 1; }
+  record "$code" "$scene" "$rnd" "$steps" "$wall" "$phi" "${rss:-0}" "$N"
+}
+
+IFS=, read -r -a codes <<< "$CODES"
+IFS=, read -r -a scenes <<< "$SCENES"
+for ((r = 1; r <= ROUNDS; ++r)); do
+  for scene in "${scenes[@]}"; do
+    # rotate the order every round so no code always runs first (or on a warm machine)
+    order=()
+    for ((k = 0; k < ${#codes[@]}; ++k)); do order+=("${codes[$(((k + r - 1) % ${#codes[@]}))]}"); done
+    for code in "${order[@]}"; do
+      echo "peers.sh: round $r/$ROUNDS $scene $code ..." >&2
+      if [ "$code" = rigtwin ]; then run_rigtwin "$scene" "$r"; else run_peer "$code" "$scene" "$r"; fi
+      tail -1 "$RESULTS" >&2
+    done
+  done
+done
+
+python3 - "$RESULTS" "$THREADS" <<'EOF'
+import json, platform, statistics, subprocess, sys
+rows = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
+def cpu():
+    try:
+        for l in open("/proc/cpuinfo"):
+            if l.startswith("model name"): return l.split(":", 1)[1].strip()
+    except OSError: pass
+    return platform.processor()
+out = {"machine": {"cpu": cpu(), "cores": __import__("os").cpu_count()}, "rigtwin_threads": int(sys.argv[2]),
+       "peer_ranks": 1, "runs": rows, "scenes": {}}
+for scene in sorted({r["scene"] for r in rows}):
+    s = {}
+    for code in sorted({r["code"] for r in rows if r["scene"] == scene}):
+        rs = [r for r in rows if r["scene"] == scene and r["code"] == code]
+        rates = [r["particle_steps_per_s"] for r in rs]
+        phis = [r["phi"] for r in rs]
+        s[code] = {"particle_steps_per_s_median": statistics.median(rates),
+                   "particle_steps_per_s_min": min(rates), "particle_steps_per_s_max": max(rates),
+                   "phi_mean": statistics.fmean(phis),
+                   "phi_spread": (max(phis) - min(phis)) if len(phis) > 1 else None, "runs": len(rs)}
+    if "rigtwin" in s:
+        for peer in ("liggghts", "lammps"):
+            if peer in s:
+                s["ratio_rigtwin_over_" + peer] = s["rigtwin"]["particle_steps_per_s_median"] / s[peer]["particle_steps_per_s_median"]
+                s["phi_difference_rigtwin_minus_" + peer] = s["rigtwin"]["phi_mean"] - s[peer]["phi_mean"]
+    out["scenes"][scene] = s
+print(json.dumps(out, indent=2))
+EOF

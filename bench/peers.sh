@@ -9,7 +9,9 @@
 # Per scene and code: wall time of the whole process, particle-steps per second over it (the
 # peers' own definition, peers/run.sh), and the packing fraction that peers/phi.py measures in
 # each code's final dump (the same tool for all three codes). Per scene: the ratio rigtwin/peer
-# of the median rates, and the spread of phi over the rounds.
+# of the median rates, and the spread of phi over the rounds. Rates per CPU second (user +
+# system) are printed beside the wall-clock ones: on a machine that is not idle they are the
+# fairer comparison; each run also records the 1-minute load average as it ended.
 #
 # S2 starts, for every code, from that code's own settled S1 state (positions only), as run.sh
 # does; the S1 runs of the same round provide it, so S2 needs S1 in --scenes.
@@ -75,14 +77,20 @@ for l in open(sys.argv[1]):
 EOF
 }
 
-record() {  # record CODE SCENE ROUND STEPS WALL PHI RSS_KB
+cpu_of() {  # user + system seconds of a /usr/bin/time -v file
+  awk -F': ' '/User time \(seconds\)|System time \(seconds\)/ {s += $2} END {printf "%.3f", s}' "$1"
+}
+
+record() {  # record CODE SCENE ROUND STEPS WALL PHI RSS_KB N CPU
   python3 - "$@" >> "$RESULTS" <<'EOF'
 import json, sys
 code, scene, rnd, steps, wall, phi, rss = sys.argv[1:8]
-n = int(sys.argv[8])
+n, cpu = int(sys.argv[8]), float(sys.argv[9])
 print(json.dumps({"code": code, "scene": scene, "round": int(rnd), "particles": n, "steps": int(steps),
-                  "wall_s": float(wall), "particle_steps_per_s": n * int(steps) / float(wall),
-                  "phi": float(phi), "peak_rss_kb": int(rss)}))
+                  "wall_s": float(wall), "cpu_s": cpu, "particle_steps_per_s": n * int(steps) / float(wall),
+                  "particle_steps_per_cpu_s": n * int(steps) / cpu if cpu > 0 else None,
+                  "phi": float(phi), "peak_rss_kb": int(rss),
+                  "load_average_1min": float(open("/proc/loadavg").read().split()[0])}))
 EOF
 }
 
@@ -116,7 +124,7 @@ EOF
   phi=$(python3 "$PEERS/phi.py" "$dir/final.dump" | sed -n 's/^phi=//p')
   wall=$(wall_of "$dir/time.txt")
   rss=$(grep 'Maximum resident set size' "$dir/time.txt" | awk '{print $NF}')
-  record rigtwin "$scene" "$rnd" "$steps" "$wall" "$phi" "$rss" "$N"
+  record rigtwin "$scene" "$rnd" "$steps" "$wall" "$phi" "$rss" "$N" "$(cpu_of "$dir/time.txt")"
 }
 
 run_peer() {  # run_peer CODE SCENE ROUND
@@ -135,7 +143,10 @@ run_peer() {  # run_peer CODE SCENE ROUND
   phi=$(echo "$line" | sed -n 's/.*phi=\([0-9.]*\).*/\1/p')
   rss=$(echo "$detail" | sed -n 's/.*peak_rss_kB_per_rank=\([0-9]*\).*/\1/p')
   [ -n "$wall" ] && [ -n "$phi" ] || { echo "peers.sh: could not read $code's result line: '$line'" >&2; exit 1; }
-  record "$code" "$scene" "$rnd" "$steps" "$wall" "$phi" "${rss:-0}" "$N"
+  local log cpu=0
+  log=$(echo "$detail" | sed -n 's/.*log=\([^ ]*\).*/\1/p')
+  [ -n "$log" ] && [ -f "${log%.log}.time" ] && cpu=$(cpu_of "${log%.log}.time")
+  record "$code" "$scene" "$rnd" "$steps" "$wall" "$phi" "${rss:-0}" "$N" "$cpu"
 }
 
 IFS=, read -r -a codes <<< "$CODES"
@@ -169,15 +180,19 @@ for scene in sorted({r["scene"] for r in rows}):
     for code in sorted({r["code"] for r in rows if r["scene"] == scene}):
         rs = [r for r in rows if r["scene"] == scene and r["code"] == code]
         rates = [r["particle_steps_per_s"] for r in rs]
+        cpu_rates = [r["particle_steps_per_cpu_s"] for r in rs if r.get("particle_steps_per_cpu_s")]
         phis = [r["phi"] for r in rs]
         s[code] = {"particle_steps_per_s_median": statistics.median(rates),
                    "particle_steps_per_s_min": min(rates), "particle_steps_per_s_max": max(rates),
+                   "particle_steps_per_cpu_s_median": statistics.median(cpu_rates) if cpu_rates else None,
                    "phi_mean": statistics.fmean(phis),
                    "phi_spread": (max(phis) - min(phis)) if len(phis) > 1 else None, "runs": len(rs)}
     if "rigtwin" in s:
         for peer in ("liggghts", "lammps"):
             if peer in s:
                 s["ratio_rigtwin_over_" + peer] = s["rigtwin"]["particle_steps_per_s_median"] / s[peer]["particle_steps_per_s_median"]
+                a, b = s["rigtwin"]["particle_steps_per_cpu_s_median"], s[peer]["particle_steps_per_cpu_s_median"]
+                if a and b: s["cpu_ratio_rigtwin_over_" + peer] = a / b
                 s["phi_difference_rigtwin_minus_" + peer] = s["rigtwin"]["phi_mean"] - s[peer]["phi_mean"]
     out["scenes"][scene] = s
 print(json.dumps(out, indent=2))

@@ -9,3 +9,6 @@ rigtwin_add_library(sim SOURCES ${SIM_SOURCES}
 # thread-count-independence guarantees (tests/sim/engine_invariants_test.cpp). PUBLIC so code
 # that instantiates the contact-law templates is compiled the same way.
 target_compile_options(rigtwin_sim PUBLIC -ffp-contract=off)
+# sqrt without the errno branch (we never read errno): a plain sqrtsd in the contact loop. It
+# changes no result bits (IEEE sqrt is exact-rounded either way).
+target_compile_options(rigtwin_sim PRIVATE -fno-math-errno)

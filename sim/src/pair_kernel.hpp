@@ -5,16 +5,24 @@
 // (k, i) with k < i in ascending k, then its pairs (i, j) with j > i in ascending j, then the
 // walls in configuration order. Pairs out of contact add nothing (they are skipped, not added as
 // zero), so the sum does not depend on which extra pairs the Verlet list holds either.
-//  - 1 thread: a scatter loop over the half list (each pair evaluated once, j gets -F), which
-//    produces exactly that order.
-//  - n threads: each pair's result goes to its own slot of a pair array, then every particle
-//    gathers its slots in the same canonical order through a reverse (CSR) index.
-// Both give the same bits, for any thread count.
+//
+// Threads. At each rebuild the particles (already in spatial order) are cut into one block of
+// contiguous indices per thread, of about equal work. A pair whose j lies in a later block is a
+// "slot" pair: its owner thread evaluates it first (phase A) into a small slot array. After a
+// barrier each thread runs the plain scatter loop over its own block (phase B): every
+// particle starts from m g plus its slots from earlier blocks (ascending k), its own pairs
+// scatter -F to j inside the block, its slots to later blocks are added last (they have the
+// largest j), then the walls. That is exactly the canonical order, so every thread count gives
+// the same bits, and one thread is simply one block with no slots. Only the few pairs that
+// cross a block boundary (a layer or two of particles) need buffers, so two threads cost
+// almost no extra memory.
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#include <omp.h>
 
 #include "cell_grid.hpp"
 #include "kernel.hpp"
@@ -93,27 +101,7 @@ class PairKernel final : public KernelBase {
       }
     }
     mPending.clear();
-    // Reverse index for the threaded gather: pairs by their second particle, ascending k.
-    mThreadedBuffers = inThreads > 1;
-    if (mThreadedBuffers) {
-      mRevOffsets.assign(n + 1, 0);
-      for (std::uint32_t j : mNbr) ++mRevOffsets[j + 1];
-      for (std::size_t i = 0; i < n; ++i) mRevOffsets[i + 1] += mRevOffsets[i];
-      mRevPair.resize(mNbr.size());
-      std::vector<std::uint32_t> fill(mRevOffsets.begin(), mRevOffsets.end() - 1);
-      for (std::size_t k = 0; k < mNbr.size(); ++k) mRevPair[fill[mNbr[k]]++] = static_cast<std::uint32_t>(k);
-      mPairF.resize(mNbr.size());
-      mPairTi.resize(mNbr.size());
-      mPairTj.resize(mNbr.size());
-      mPairActive.resize(mNbr.size());
-    } else {
-      std::vector<std::uint32_t>().swap(mRevOffsets);
-      std::vector<std::uint32_t>().swap(mRevPair);
-      std::vector<Vec3>().swap(mPairF);
-      std::vector<Vec3>().swap(mPairTi);
-      std::vector<Vec3>().swap(mPairTj);
-      std::vector<std::uint8_t>().swap(mPairActive);
-    }
+    make_blocks(n, inThreads);
     // Wall lists: particles within reach of each wall, ascending index.
     mWalls.resize(inWalls.size());
     mWallPending.resize(inWalls.size());
@@ -138,7 +126,7 @@ class PairKernel final : public KernelBase {
 
   ForceStats compute(ParticleStore& ioP, std::span<const WallRuntime> inWalls, const Vec3& inGravity, double inDt,
                      int inThreads) override {
-    const std::size_t n = ioP.size();
+    const std::size_t nblocks = mBlockBegin.size() > 1 ? mBlockBegin.size() - 1 : 0;
     const auto pos = ioP.positions();
     const auto vel = std::as_const(ioP).velocities();
     const auto omg = std::as_const(ioP).angular_velocities();
@@ -149,10 +137,11 @@ class PairKernel final : public KernelBase {
     const auto type = ioP.types();
     auto force = ioP.forces();
     auto torque = ioP.torques();
-    double max_ratio = 0.0;
-    std::size_t contacts = 0;
 
-    auto eval_pair = [&](std::size_t i, std::uint32_t j, State& s, typename Law::Result& out, double& ioRatio) -> bool {
+    // One pair (i < j) of the half list. Returns whether it acts; the overlap ratio is only
+    // divided out when it beats the running maximum (a division per contact otherwise).
+    auto eval_pair = [&](std::size_t i, std::uint32_t j, State& s, typename Law::Result& out, double& ioRatio)
+                         __attribute__((always_inline)) -> bool {
       const Vec3 d = pos[j] - pos[i];
       const double r2 = norm2(d);
       const double ri = rad[i], rj = rad[j];
@@ -166,10 +155,10 @@ class PairKernel final : public KernelBase {
         }
         return false;
       }
-      const double r = std::sqrt(r2);
-      const Vec3 nrm = (1.0 / r) * d;
+      const double rinv = 1.0 / std::sqrt(r2);
+      const Vec3 nrm = rinv * d;
       contact::PairGeometry g;
-      g.overlap_m = rs - r;
+      g.overlap_m = rs - r2 * rinv;
       const Vec3 vr = vel[i] - vel[j] + cross(ri * omg[i] + rj * omg[j], nrm);
       const double vn = dot(vr, nrm);
       g.overlap_rate_m_s = vn;
@@ -186,120 +175,139 @@ class PairKernel final : public KernelBase {
       g.radius_j = rj;
       g.dt_s = inDt;
       out = Law::evaluate(prm, g, s);
-      if (out.active) ioRatio = std::max(ioRatio, g.overlap_m / std::min(ri, rj));
+      if (out.active) {
+        const double rmin = std::min(ri, rj);
+        if (g.overlap_m > ioRatio * rmin) ioRatio = g.overlap_m / rmin;
+      }
       return out.active;
     };
 
-    if (!mThreadedBuffers || inThreads <= 1) {
-      for (std::size_t i = 0; i < n; ++i) {
-        force[i] = mass[i] * inGravity;
-        torque[i] = {};
+    // One particle against one wall (R* = r and m* = m for a flat wall, peers/README).
+    auto wall_contact = [&](const WallRuntime& wall, WallList& list, std::size_t e, double& ioRatio)
+                            __attribute__((always_inline)) -> bool {
+      const std::uint32_t i = list.particles[e];
+      State dummy{};
+      State& s = wall_state_ref(list, e, dummy);
+      Vec3 nrm;
+      const double dist = wall_distance(wall, pos[i], &nrm);
+      const double ri = rad[i];
+      const Params& prm = mWallParams[type[i] * mWallMaterials + wall.material];
+      double reach = ri;
+      if constexpr (cHasAdhesion) reach += Law::range_m(prm, ri);
+      if (!(dist < reach)) {
+        if constexpr (cHasState) {
+          if (s.live()) s.reset();
+        }
+        return false;
+      }
+      contact::PairGeometry g;
+      g.overlap_m = ri - dist;
+      const Vec3 vr = vel[i] - wall.velocity_m_s + cross(ri * omg[i], nrm);
+      const double vn = dot(vr, nrm);
+      g.overlap_rate_m_s = vn;
+      g.n = nrm;
+      g.vt_m_s = vr - vn * nrm;
+      g.w_rel_rad_s = omg[i];
+      g.r_eff_m = ri;
+      g.m_eff_kg = mass[i];
+      g.inv_inertia_i = invi[i];
+      g.mass_i = mass[i];
+      g.radius_i = ri;
+      g.dt_s = inDt;
+      const auto res = Law::evaluate(prm, g, s);
+      if (!res.active) return false;
+      if (g.overlap_m > ioRatio * ri) ioRatio = g.overlap_m / ri;
+      force[i] += res.force_i;
+      torque[i] += res.torque_i;
+      return true;
+    };
+
+    std::size_t contacts = 0, wall_contacts = 0;
+    double max_ratio = 0.0;
+    // Phase A: the pairs whose j lies in a later block, into their slots (their owner thread).
+    // Phase B: per block, m g + the earlier blocks' slots (ascending i), then the scatter loop
+    // over the block's own pairs and its slots, then the walls in configuration order.
+    auto phase_a = [&](std::size_t b, std::size_t& ioContacts, double& ioRatio) {
+      State dummy{};
+      for (std::size_t i = mBlockBegin[b]; i < mBlockBegin[b + 1]; ++i) {
+        const std::uint32_t split = split_of(i);
+        for (std::uint32_t k = split; k < mOffsets[i + 1]; ++k) {
+          const std::uint32_t slot = mSlotStart[i] + (k - split);
+          typename Law::Result res;
+          const bool on = eval_pair(i, mNbr[k], state_ref(k, dummy), res, ioRatio);
+          mSlotActive[slot] = on ? 1 : 0;
+          if (on) {
+            ++ioContacts;
+            mSlot[slot] = {res.force_i, res.torque_i, res.torque_j};
+          }
+        }
+      }
+    };
+    auto phase_b = [&](std::size_t b, std::size_t& ioContacts, std::size_t& ioWallContacts, double& ioRatio) {
+      const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
+      for (std::size_t i = lo; i < hi; ++i) {
+        Vec3 fi = mass[i] * inGravity, ti{};
+        for (std::uint32_t r = mRevStart[i]; r < mRevStart[i + 1]; ++r) {
+          const std::uint32_t slot = mRevSlot[r];
+          if (!mSlotActive[slot]) continue;
+          fi -= mSlot[slot].f;
+          ti += mSlot[slot].tj;
+        }
+        force[i] = fi;
+        torque[i] = ti;
       }
       State dummy{};
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = lo; i < hi; ++i) {
         Vec3 fi = force[i], ti = torque[i];
-        for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
+        const std::uint32_t split = split_of(i);
+        for (std::uint32_t k = mOffsets[i]; k < split; ++k) {
           const std::uint32_t j = mNbr[k];
           typename Law::Result res;
-          State& s = state_ref(k, dummy);
-          if (!eval_pair(i, j, s, res, max_ratio)) continue;
-          ++contacts;
+          if (!eval_pair(i, j, state_ref(k, dummy), res, ioRatio)) continue;
+          ++ioContacts;
           fi += res.force_i;
           ti += res.torque_i;
           force[j] -= res.force_i;
           torque[j] += res.torque_j;
         }
+        for (std::uint32_t slot = mSlotStart[i]; slot < mSlotStart[i + 1]; ++slot) {
+          if (!mSlotActive[slot]) continue;
+          fi += mSlot[slot].f;
+          ti += mSlot[slot].ti;
+        }
         force[i] = fi;
         torque[i] = ti;
       }
+      for (std::size_t w = 0; w < inWalls.size() && w < mWalls.size(); ++w) {
+        WallList& list = mWalls[w];
+        const auto first = std::lower_bound(list.particles.begin(), list.particles.end(), static_cast<std::uint32_t>(lo));
+        const auto last = std::lower_bound(first, list.particles.end(), static_cast<std::uint32_t>(hi));
+        for (auto it = first; it != last; ++it) {
+          const auto e = static_cast<std::size_t>(it - list.particles.begin());
+          if (wall_contact(inWalls[w], list, e, ioRatio)) {
+            ++ioWallContacts;
+          }
+        }
+      }
+    };
+
+    if (nblocks <= 1 || inThreads <= 1) {
+      for (std::size_t b = 0; b < nblocks; ++b) phase_a(b, contacts, max_ratio);
+      for (std::size_t b = 0; b < nblocks; ++b) phase_b(b, contacts, wall_contacts, max_ratio);
     } else {
-#pragma omp parallel num_threads(inThreads) reduction(max : max_ratio) reduction(+ : contacts)
+#pragma omp parallel num_threads(inThreads) reduction(max : max_ratio) reduction(+ : contacts, wall_contacts)
       {
-        State dummy{};
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-          for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
-            typename Law::Result res;
-            const bool on = eval_pair(i, mNbr[k], state_ref(k, dummy), res, max_ratio);
-            mPairActive[k] = on ? 1 : 0;
-            if (on) {
-              ++contacts;
-              mPairF[k] = res.force_i;
-              mPairTi[k] = res.torque_i;
-              mPairTj[k] = res.torque_j;
-            }
-          }
-        }
-#pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i) {
-          Vec3 fi = mass[i] * inGravity, ti{};
-          for (std::uint32_t r = mRevOffsets[i]; r < mRevOffsets[i + 1]; ++r) {
-            const std::uint32_t k = mRevPair[r];
-            if (!mPairActive[k]) continue;
-            fi -= mPairF[k];
-            ti += mPairTj[k];
-          }
-          for (std::uint32_t k = mOffsets[i]; k < mOffsets[i + 1]; ++k) {
-            if (!mPairActive[k]) continue;
-            fi += mPairF[k];
-            ti += mPairTi[k];
-          }
-          force[i] = fi;
-          torque[i] = ti;
-        }
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+        for (std::size_t b = t; b < nblocks; b += nt) phase_a(b, contacts, max_ratio);
+#pragma omp barrier
+        for (std::size_t b = t; b < nblocks; b += nt) phase_b(b, contacts, wall_contacts, max_ratio);
       }
     }
     ForceStats st;
     st.pair_contacts = contacts;
+    st.wall_contacts = wall_contacts;
     st.max_overlap_ratio = max_ratio;
-    // Walls, in configuration order; one wall never holds a particle twice, so no races.
-    for (std::size_t w = 0; w < inWalls.size() && w < mWalls.size(); ++w) {
-      const WallRuntime& wall = inWalls[w];
-      WallList& list = mWalls[w];
-      const std::size_t ne = list.particles.size();
-      double wmax = 0.0;
-      std::size_t wcount = 0;
-#pragma omp parallel for num_threads(inThreads) schedule(static) reduction(max : wmax) reduction(+ : wcount) if (inThreads > 1)
-      for (std::size_t e = 0; e < ne; ++e) {
-        const std::uint32_t i = list.particles[e];
-        State dummy{};
-        State& s = wall_state_ref(list, e, dummy);
-        Vec3 nrm;
-        const double dist = wall_distance(wall, pos[i], &nrm);
-        const double ri = rad[i];
-        const Params& prm = mWallParams[type[i] * mWallMaterials + wall.material];
-        double reach = ri;
-        if constexpr (cHasAdhesion) reach += Law::range_m(prm, ri);
-        if (!(dist < reach)) {
-          if constexpr (cHasState) {
-            if (s.live()) s.reset();
-          }
-          continue;
-        }
-        contact::PairGeometry g;
-        g.overlap_m = ri - dist;
-        const Vec3 vr = vel[i] - wall.velocity_m_s + cross(ri * omg[i], nrm);
-        const double vn = dot(vr, nrm);
-        g.overlap_rate_m_s = vn;
-        g.n = nrm;
-        g.vt_m_s = vr - vn * nrm;
-        g.w_rel_rad_s = omg[i];
-        g.r_eff_m = ri;      // R* = r for a flat wall (peers/README)
-        g.m_eff_kg = mass[i];
-        g.inv_inertia_i = invi[i];
-        g.mass_i = mass[i];
-        g.radius_i = ri;
-        g.dt_s = inDt;
-        const auto res = Law::evaluate(prm, g, s);
-        if (!res.active) continue;
-        ++wcount;
-        wmax = std::max(wmax, g.overlap_m / ri);
-        force[i] += res.force_i;
-        torque[i] += res.torque_i;
-      }
-      st.wall_contacts += wcount;
-      st.max_overlap_ratio = std::max(st.max_overlap_ratio, wmax);
-    }
     return st;
   }
 
@@ -392,18 +400,67 @@ class PairKernel final : public KernelBase {
   }
 
   std::size_t memory_bytes() const override {
-    std::size_t b = (mOffsets.capacity() + mNbr.capacity() + mRevOffsets.capacity() + mRevPair.capacity()) * sizeof(std::uint32_t);
+    std::size_t b = (mOffsets.capacity() + mNbr.capacity() + mSlotStart.capacity() + mRevStart.capacity() +
+                     mRevSlot.capacity()) * sizeof(std::uint32_t);
     if constexpr (cHasState) b += mState.capacity() * sizeof(State);
-    b += (mPairF.capacity() + mPairTi.capacity() + mPairTj.capacity()) * sizeof(Vec3) + mPairActive.capacity();
+    b += mSlot.capacity() * sizeof(SlotResult) + mSlotActive.capacity() + mBlockBegin.capacity() * sizeof(std::size_t);
     for (const auto& w : mWalls) b += w.particles.capacity() * sizeof(std::uint32_t) + w.states.capacity() * sizeof(State);
     return b + mGrid.memory_bytes();
   }
 
  private:
+  struct SlotResult {
+    Vec3 f, ti, tj;
+  };
   struct WallList {
     std::vector<std::uint32_t> particles;
     std::vector<State> states;
   };
+
+  /// Cuts [0, n) into one block per thread of about equal work (list pairs + 2 per particle)
+  /// and indexes the slot pairs that cross into later blocks.
+  void make_blocks(std::size_t inN, int inThreads) {
+    const std::size_t nb = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(std::max(inThreads, 1)),
+                                                                          std::max<std::size_t>(inN, 1)));
+    mBlockBegin.assign(nb + 1, 0);
+    mBlockBegin[nb] = inN;
+    const auto work = [&](std::size_t i) { return static_cast<std::size_t>(mOffsets[i]) + 2 * i; };
+    const std::size_t total = inN > 0 ? work(inN) : 0;
+    for (std::size_t b = 1; b < nb; ++b) {
+      std::size_t lo = mBlockBegin[b - 1], hi = inN;
+      const std::size_t target = total * b / nb;
+      while (lo < hi) {  // first i with work(i) >= target
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (work(mid) < target) lo = mid + 1; else hi = mid;
+      }
+      mBlockBegin[b] = lo;
+    }
+    mSlotStart.assign(inN + 1, 0);
+    mRevStart.assign(inN + 1, 0);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const auto end = static_cast<std::uint32_t>(mBlockBegin[b + 1]);
+      for (std::size_t i = mBlockBegin[b]; i < mBlockBegin[b + 1]; ++i) {
+        const auto first = mNbr.begin() + mOffsets[i], last = mNbr.begin() + mOffsets[i + 1];
+        const auto split = std::lower_bound(first, last, end);
+        mSlotStart[i + 1] = mSlotStart[i] + static_cast<std::uint32_t>(last - split);
+        for (auto it = split; it != last; ++it) ++mRevStart[*it + 1];
+      }
+    }
+    for (std::size_t i = 0; i < inN; ++i) mRevStart[i + 1] += mRevStart[i];
+    const std::size_t nslots = mSlotStart[inN];
+    mSlot.resize(nslots);
+    mSlotActive.assign(nslots, 0);
+    mRevSlot.resize(nslots);
+    std::vector<std::uint32_t> fill(mRevStart.begin(), mRevStart.end() - 1);
+    for (std::size_t i = 0; i < inN; ++i) {
+      const std::uint32_t split = mOffsets[i + 1] - (mSlotStart[i + 1] - mSlotStart[i]);
+      for (std::uint32_t k = split; k < mOffsets[i + 1]; ++k) mRevSlot[fill[mNbr[k]]++] = mSlotStart[i] + (k - split);
+    }
+  }
+
+  [[nodiscard]] std::uint32_t split_of(std::size_t inI) const noexcept {
+    return mOffsets[inI + 1] - (mSlotStart[inI + 1] - mSlotStart[inI]);
+  }
 
   State& state_ref(std::uint32_t inK, State& ioDummy) noexcept {
     if constexpr (cHasState) {
@@ -422,14 +479,17 @@ class PairKernel final : public KernelBase {
 
   /// Distance from the particle centre to the wall surface (inside the container > 0) and the
   /// unit normal from the particle towards the wall.
-  static double wall_distance(const WallRuntime& inW, const Vec3& inX, Vec3* outN = nullptr) noexcept {
+  RIGTWIN_FORCE_INLINE static double wall_distance(const WallRuntime& inW, const Vec3& inX, Vec3* outN = nullptr) noexcept {
     if (inW.kind == WallSpec::Kind::plane) {
       if (outN) *outN = -inW.normal;
       return dot(inX - inW.point, inW.normal);
     }
     const double dx = inX.x - inW.point.x, dy = inX.y - inW.point.y;
     const double rho = std::sqrt(dx * dx + dy * dy);
-    if (outN) *outN = rho > 0.0 ? Vec3{dx / rho, dy / rho, 0.0} : Vec3{1.0, 0.0, 0.0};
+    if (outN) {
+      const double inv = 1.0 / rho;
+      *outN = rho > 0.0 ? Vec3{dx * inv, dy * inv, 0.0} : Vec3{1.0, 0.0, 0.0};
+    }
     return inW.radius_m - rho;
   }
 
@@ -480,10 +540,13 @@ class PairKernel final : public KernelBase {
   CellGrid mGrid;
   std::vector<std::uint32_t> mOffsets, mNbr;
   std::vector<State> mState;
-  bool mThreadedBuffers = false;
-  std::vector<std::uint32_t> mRevOffsets, mRevPair;
-  std::vector<Vec3> mPairF, mPairTi, mPairTj;
-  std::vector<std::uint8_t> mPairActive;
+  // Blocks and slots (see the top of this file). Pair k of particle i is a slot pair when
+  // k >= split(i) = mOffsets[i + 1] - (mSlotStart[i + 1] - mSlotStart[i]).
+  std::vector<std::size_t> mBlockBegin;             // nblocks + 1
+  std::vector<std::uint32_t> mSlotStart;            // per particle, n + 1
+  std::vector<std::uint32_t> mRevStart, mRevSlot;   // slots by their j, ascending i (CSR)
+  std::vector<SlotResult> mSlot;
+  std::vector<std::uint8_t> mSlotActive;
   std::vector<WallList> mWalls;
   std::vector<Pending> mPending;
   std::vector<std::vector<std::pair<std::uint32_t, State>>> mWallPending;

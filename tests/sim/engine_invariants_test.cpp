@@ -99,19 +99,24 @@ EngineConfig bed_config() {
   return cfg;
 }
 
-TEST(EngineDeterminism, OneAndTwoThreadsGiveTheSameBits) {
+TEST(EngineDeterminism, OneTwoAndThreeThreadsGiveTheSameBits) {
   EngineConfig cfg = bed_config();
   ParticleStore bed = test::random_bed(800, 2e-3, 3.2e-3, 7);
   Simulation one(cfg, bed);
-  cfg.threads = 2;
-  Simulation two(cfg, bed);
   one.step(6000);
-  two.step(6000);
   ASSERT_GT(one.contact_count(), 100u);
-  const auto a = positions_by_id(one), b = positions_by_id(two);
-  ASSERT_EQ(a.size(), b.size());
-  for (const auto& [id, x] : a) {
-    ASSERT_EQ(std::memcmp(&x, &b.at(id), sizeof(Vec3)), 0) << "particle " << id;
+  const auto a = positions_by_id(one);
+  // 2 threads: one block per core; 3: more blocks than cores on the CI machine, and a block
+  // boundary in another place (pair_kernel.hpp "Threads").
+  for (const int threads : {2, 3}) {
+    cfg.threads = threads;
+    Simulation many(cfg, bed);
+    many.step(6000);
+    const auto b = positions_by_id(many);
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [id, x] : a) {
+      ASSERT_EQ(std::memcmp(&x, &b.at(id), sizeof(Vec3)), 0) << "particle " << id << ", " << threads << " threads";
+    }
   }
 }
 

@@ -58,10 +58,10 @@ struct JkrAdhesion {
     void reset() noexcept { bonded = 0; }
   };
   static Params make_params(const PairMaterial& inM) noexcept { return {inM.y_star_pa, inM.work_of_adhesion_j_m2}; }
-  static double range_m(const Params& inP, double inReff) noexcept {
+  RIGTWIN_FORCE_INLINE static double range_m(const Params& inP, double inReff) noexcept {
     return inP.w_j_m2 > 0.0 ? -jkr_break_overlap(inReff, inP.y_star_pa, inP.w_j_m2) : 0.0;
   }
-  [[nodiscard]] static AdhesionForce evaluate(const Params& inP, const PairGeometry& inG, State& ioS) noexcept {
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static AdhesionForce evaluate(const Params& inP, const PairGeometry& inG, State& ioS) noexcept {
     const double xi = inG.overlap_m;
     if (xi > 0.0) {
       ioS.bonded = 1;

@@ -26,8 +26,8 @@ struct VdwAdhesion {
     return {24.0 * std::numbers::pi * inM.vdw_min_separation_m * inM.vdw_min_separation_m * gamma,
             inM.vdw_min_separation_m, inM.vdw_cutoff_m};
   }
-  static double range_m(const Params& inP, double) noexcept { return inP.hamaker_j > 0.0 ? inP.cutoff_m : 0.0; }
-  [[nodiscard]] static AdhesionForce evaluate(const Params& inP, const PairGeometry& inG, State&) noexcept {
+  RIGTWIN_FORCE_INLINE static double range_m(const Params& inP, double) noexcept { return inP.hamaker_j > 0.0 ? inP.cutoff_m : 0.0; }
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static AdhesionForce evaluate(const Params& inP, const PairGeometry& inG, State&) noexcept {
     const double gap = -inG.overlap_m;
     if (gap > inP.cutoff_m || inP.hamaker_j == 0.0) return {};
     const double s = std::max(gap, inP.d_min_m);
@@ -49,10 +49,10 @@ struct JkrVdwAdhesion {
   static Params make_params(const PairMaterial& inM) noexcept {
     return {JkrAdhesion::make_params(inM), VdwAdhesion::make_params(inM)};
   }
-  static double range_m(const Params& inP, double inReff) noexcept {
+  RIGTWIN_FORCE_INLINE static double range_m(const Params& inP, double inReff) noexcept {
     return std::max(JkrAdhesion::range_m(inP.jkr, inReff), VdwAdhesion::range_m(inP.vdw, inReff));
   }
-  [[nodiscard]] static AdhesionForce evaluate(const Params& inP, const PairGeometry& inG, State& ioS) noexcept {
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static AdhesionForce evaluate(const Params& inP, const PairGeometry& inG, State& ioS) noexcept {
     const AdhesionForce j = JkrAdhesion::evaluate(inP.jkr, inG, ioS);
     if (j.active) return j;
     NoState none;

@@ -76,9 +76,9 @@ struct ComposedLaw {
     return {N::make_params(inM), T::make_params(inM), R::make_params(inM), A::make_params(inM)};
   }
   /// Gap beyond touching over which the pair still interacts (m).
-  static double range_m(const Params& inP, double inReff) noexcept { return A::range_m(inP.adhesion, inReff); }
+  RIGTWIN_FORCE_INLINE static double range_m(const Params& inP, double inReff) noexcept { return A::range_m(inP.adhesion, inReff); }
 
-  [[nodiscard]] static Result evaluate(const Params& inP, const PairGeometry& inG, State& ioS) noexcept {
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static Result evaluate(const Params& inP, const PairGeometry& inG, State& ioS) noexcept {
     NoState dummy;
     const AdhesionForce adh = A::evaluate(inP.adhesion, inG, state_of<typename A::State>(ioS.adhesion, dummy));
     if (!(inG.overlap_m > 0.0)) {

@@ -4,6 +4,11 @@
 // the law is inlined (HOOMD-style evaluators).
 #include "rigtwin/sim/vec3.hpp"
 
+/// Contact-law members are inlined into the force loop whatever the optimiser's size heuristics
+/// say: a law left out of line makes the loop store the whole PairGeometry to memory and call it
+/// (measured: 24 % of the S1 run in two out-of-line laws, perf on GCC 12 -O3).
+#define RIGTWIN_FORCE_INLINE [[gnu::always_inline]] inline
+
 namespace rigtwin::sim::contact {
 
 /// Sign conventions: n points from i to j (for a wall: from the particle to the wall); overlap
@@ -30,11 +35,15 @@ struct PairGeometry {
 /// The normal law's answer. `elastic` is the conservative part (used by CDT rolling), `total`
 /// includes damping (and the clamp, where the law clamps), `contact_radius` is a = sqrt(R* xi)
 /// for Hertz laws (the tangential Mindlin stiffness needs it), `secant_stiffness` = elastic / xi.
+/// `root_a_meff` = sqrt(a m*) where the normal law already computed it (the restitution Hertz law
+/// does, for its damping), so the Mindlin damping sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*) reuses it
+/// instead of taking another square root; negative where the law did not.
 struct NormalForce {
   double elastic_n = 0.0;
   double total_n = 0.0;
   double contact_radius_m = 0.0;
   double secant_stiffness_n_m = 0.0;
+  double root_a_meff = -1.0;
 };
 
 /// The adhesion law's answer: extra normal force (positive repulsive, so attraction < 0), the

@@ -23,7 +23,7 @@ struct HertzBrilliantov {
   static Params make_params(const PairMaterial& inM) noexcept {
     return {4.0 / 3.0 * inM.y_star_pa, inM.brilliantov_an_s};
   }
-  [[nodiscard]] static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
     const double a = std::sqrt(inG.r_eff_m * inG.overlap_m);  // sqrt(R* xi)
     const double kn = inP.elastic_coef * a;                    // E sqrt(xi)
     const double elastic = kn * inG.overlap_m;                 // E xi^{3/2}

@@ -33,15 +33,16 @@ struct HertzMindlinRestitution {
     return {4.0 / 3.0 * inM.y_star_pa, 2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * inM.y_star_pa),
             inM.clamp_normal};
   }
-  [[nodiscard]] static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
     const double a = std::sqrt(inG.r_eff_m * inG.overlap_m);
     const double kn = inP.elastic_coef * a;                              // secant k_n = F/xi
     const double elastic = kn * inG.overlap_m;
     // gamma_n = 2 sqrt(5/6)|beta| sqrt(2 Y* a m*)
-    const double gamma = inP.damp_coef * std::sqrt(a * inG.m_eff_kg);
+    const double root_am = std::sqrt(a * inG.m_eff_kg);
+    const double gamma = inP.damp_coef * root_am;
     double total = elastic + gamma * inG.overlap_rate_m_s;
     if (inP.clamp) total = std::max(total, 0.0);
-    return {elastic, total, a, kn};
+    return {elastic, total, a, kn, root_am};
   }
 };
 

@@ -23,7 +23,7 @@ struct LinearSpringDashpot {
     return {inM.linear_stiffness_n_m,
             2.0 * std::abs(restitution_beta(inM.restitution)) * std::sqrt(inM.linear_stiffness_n_m)};
   }
-  [[nodiscard]] static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
     const double elastic = inP.kn_n_m * inG.overlap_m;
     const double c = inP.damp_coef * std::sqrt(inG.m_eff_kg);
     return {elastic, elastic + c * inG.overlap_rate_m_s, std::sqrt(inG.r_eff_m * inG.overlap_m), inP.kn_n_m};

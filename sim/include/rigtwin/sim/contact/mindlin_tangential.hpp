@@ -23,6 +23,7 @@ struct MindlinTangential {
     double damp_sqrt = 0.0;   ///< gamma_t = damp_sqrt sqrt(k_t m*) + damp_lin k_t
     double damp_lin_s = 0.0;
     double mu = 0.0;
+    double root_kt_coef = 0.0;  ///< sqrt(8 G*): sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*)
   };
   struct State {
     Vec3 spring_m{};  ///< xi_t
@@ -31,17 +32,21 @@ struct MindlinTangential {
     void flip() noexcept { spring_m = -spring_m; }  ///< the same contact seen from j
   };
   static Params make_params(const PairMaterial& inM) noexcept {
-    return {8.0 * inM.g_star_pa, inM.tangential_damping_sqrt, inM.tangential_damping_linear_s, inM.friction};
+    return {8.0 * inM.g_star_pa, inM.tangential_damping_sqrt, inM.tangential_damping_linear_s, inM.friction,
+            std::sqrt(8.0 * inM.g_star_pa)};
   }
   /// @param inLoad Coulomb load |F_n| (N), adhesion offset included.
-  [[nodiscard]] static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
                                      double inLoad, State& ioS) noexcept {
     const double kt = inP.kt_coef * inFn.contact_radius_m;
     // Project the stored spring into the current tangent plane, then add this step's slip.
     Vec3 s = ioS.spring_m;
     s -= dot(s, inG.n) * inG.n;
     s += inG.dt_s * inG.vt_m_s;
-    const double gamma = inP.damp_sqrt * std::sqrt(kt * inG.m_eff_kg) + inP.damp_lin_s * kt;
+    // sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*): one square root fewer where the normal law has sqrt(a m*).
+    const double root_kt_m =
+        inFn.root_a_meff >= 0.0 ? inP.root_kt_coef * inFn.root_a_meff : std::sqrt(kt * inG.m_eff_kg);
+    const double gamma = inP.damp_sqrt * root_kt_m + inP.damp_lin_s * kt;
     Vec3 ft = -kt * s - gamma * inG.vt_m_s;
     const double ft2 = norm2(ft);
     const double fmax = inP.mu * inLoad;

@@ -11,7 +11,7 @@ struct NoTangential {
   struct Params {};
   using State = NoState;
   static Params make_params(const PairMaterial&) noexcept { return {}; }
-  static Vec3 evaluate(const Params&, const PairGeometry&, const NormalForce&, double, State&) noexcept { return {}; }
+  RIGTWIN_FORCE_INLINE static Vec3 evaluate(const Params&, const PairGeometry&, const NormalForce&, double, State&) noexcept { return {}; }
 };
 
 struct NoRolling {
@@ -19,7 +19,7 @@ struct NoRolling {
   struct Params {};
   using State = NoState;
   static Params make_params(const PairMaterial&) noexcept { return {}; }
-  static Vec3 evaluate(const Params&, const PairGeometry&, const NormalForce&, State&) noexcept { return {}; }
+  RIGTWIN_FORCE_INLINE static Vec3 evaluate(const Params&, const PairGeometry&, const NormalForce&, State&) noexcept { return {}; }
 };
 
 struct NoAdhesion {
@@ -27,8 +27,8 @@ struct NoAdhesion {
   struct Params {};
   using State = NoState;
   static Params make_params(const PairMaterial&) noexcept { return {}; }
-  static AdhesionForce evaluate(const Params&, const PairGeometry&, State&) noexcept { return {}; }
-  static double range_m(const Params&, double) noexcept { return 0.0; }
+  RIGTWIN_FORCE_INLINE static AdhesionForce evaluate(const Params&, const PairGeometry&, State&) noexcept { return {}; }
+  RIGTWIN_FORCE_INLINE static double range_m(const Params&, double) noexcept { return 0.0; }
 };
 
 }  // namespace rigtwin::sim::contact

@@ -19,17 +19,19 @@ struct RollingCdt {
   };
   using State = NoState;
   static Params make_params(const PairMaterial& inM) noexcept { return {inM.rolling_friction}; }
-  [[nodiscard]] static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
                                      State&) noexcept {
     Vec3 w = inG.w_rel_rad_s;
     w -= dot(w, inG.n) * inG.n;
     const double w2 = norm2(w);
     if (!(w2 > 0.0)) return {};
-    const double wmag = std::sqrt(w2);
-    const double inv_i_sum = inG.inv_inertia_i + inG.inv_inertia_j;
-    const double limit = wmag / (inG.dt_s * inv_i_sum);
-    const double torque = std::min(inP.mu_r * std::max(inFn.elastic_n, 0.0) * inG.r_eff_m, limit);
-    return (-torque / wmag) * w;
+    const double inv_w = 1.0 / std::sqrt(w2);
+    // Change of |w_rel| per unit torque over one step.
+    const double reverse = inG.dt_s * (inG.inv_inertia_i + inG.inv_inertia_j);
+    const double torque = inP.mu_r * std::max(inFn.elastic_n, 0.0) * inG.r_eff_m;
+    // factor = min(torque, |w| / reverse) / |w|, with the division only when the limit binds.
+    const double factor = torque * reverse * inv_w < 1.0 ? torque * inv_w : 1.0 / reverse;
+    return (-factor) * w;
   }
 };
 

@@ -26,7 +26,7 @@ struct RollingEpsd {
     void flip() noexcept { torque_n_m = -torque_n_m; }  ///< the same contact seen from j
   };
   static Params make_params(const PairMaterial& inM) noexcept { return {inM.rolling_friction, inM.rolling_damping}; }
-  [[nodiscard]] static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,
                                      State& ioS) noexcept {
     Vec3 w = inG.w_rel_rad_s;
     w -= dot(w, inG.n) * inG.n;

@@ -103,7 +103,7 @@ run_rigtwin() {  # run_rigtwin SCENE ROUND
     sed -e "s#^path = .*#path = \"$init\"#" "$ROOT/examples/scenes/s1_settle.toml" > "$toml"
   else
     local settled=$WORK/settled_rigtwin_r${rnd}.data
-    python3 "$PEERS/phi.py" --todata "$WORK/rigtwin_S1_r${rnd}/final.dump" "$settled" >&2
+    python3 "$PEERS/phi.py" --todata "$WORK/rigtwin_S1_r${rnd}/dump.lammpstrj" "$settled" >&2
     # S2 from the settled bed: no settle stage, vibrate + rest as the peers.
     python3 - "$ROOT/examples/scenes/s2_vibrate.toml" "$toml" "$settled" "$S2T" <<'EOF'
 import re, sys
@@ -121,7 +121,7 @@ EOF
     echo "peers.sh: rigtwin failed on $scene, see $dir/time.txt" >&2; tail -5 "$dir/time.txt" >&2; exit 1; }
   local steps phi wall rss
   steps=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps'])" "$dir/summary.json")
-  phi=$(python3 "$PEERS/phi.py" "$dir/final.dump" | sed -n 's/^phi=//p')
+  phi=$(python3 "$PEERS/phi.py" "$dir/dump.lammpstrj" | sed -n 's/^phi=//p')
   wall=$(wall_of "$dir/time.txt")
   rss=$(grep 'Maximum resident set size' "$dir/time.txt" | awk '{print $NF}')
   record rigtwin "$scene" "$rnd" "$steps" "$wall" "$phi" "$rss" "$N" "$(cpu_of "$dir/time.txt")"

@@ -65,9 +65,20 @@ void insert_random(const SceneSpec& s, BuiltScene& b) {
   const double z0 = floor + in.region_z_min_m;
   double ztop = in.region_z_max_m > 0.0 ? floor + in.region_z_max_m
                                         : z0 + vsolid / (in.solid_fraction * cPi * (region_r - clearance) * (region_r - clearance));
+  if (!(in.region_z_max_m > 0.0)) {
+    // A few spheres in a wide container: the solid-fraction height can be under one diameter;
+    // the region is then one layer high (the fraction is lower than asked, which is harmless).
+    const double one_layer = 1.5 * dmax + 2.0 * clearance;
+    if (ztop - z0 < one_layer) {
+      ztop = z0 + one_layer;
+      b.notes.push_back("insertion region raised to one layer (" + fmt(one_layer) + " m): the solid_fraction height was less");
+    }
+  }
   if (s.container.lid) ztop = std::min(ztop, floor + s.container.height_m);
   if (!(ztop - z0 > dmax + 2.0 * clearance) || !(region_r - 0.5 * dmax - clearance > 0.0)) {
-    throw InputError("insertion", "the insertion region is smaller than the largest particle");
+    throw InputError("insertion", "the insertion region (radius " + fmt(region_r) + " m, height " +
+                                      fmt(ztop - z0) + " m) is smaller than the largest particle (d = " +
+                                      fmt(dmax) + " m) with its clearance");
   }
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});

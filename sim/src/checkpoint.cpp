@@ -118,6 +118,8 @@ Checkpoint make_checkpoint(const Simulation& sim, std::string scene_name, std::s
   c.time_s = sim.time_s();
   c.step = sim.step_count();
   c.dt_s = sim.dt_s();
+  c.time_origin_s = sim.time_origin_s();
+  c.step_origin = sim.step_origin();
   c.scene_name = std::move(scene_name);
   c.stage_name = std::move(stage_name);
   const ParticleStore& p = sim.particles();
@@ -138,6 +140,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
   w.put(c.time_s);
   w.put(c.step);
   w.put(c.dt_s);
+  w.put(c.time_origin_s);
+  w.put(c.step_origin);
   w.put_string(c.scene_name);
   w.put_string(c.stage_name);
   w.put_string(c.rng_state);
@@ -173,8 +177,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   }
   Reader r(std::string_view(data).substr(sizeof cMagic), where);
   const auto version = r.get<std::uint32_t>();
-  if (version != cCheckpointVersion) {
-    throw InputError(where, "checkpoint version " + std::to_string(version) + ", this build reads version " +
+  if (version != cCheckpointVersion && version != 1) {
+    throw InputError(where, "checkpoint version " + std::to_string(version) + ", this build reads versions 1 to " +
                                 std::to_string(cCheckpointVersion));
   }
   if (r.get<std::uint32_t>() != cEndianMarker) throw InputError(where, "checkpoint was written with another byte order");
@@ -190,6 +194,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   c.time_s = r.get<double>();
   c.step = r.get<std::int64_t>();
   c.dt_s = r.get<double>();
+  if (version >= 2) {
+    c.time_origin_s = r.get<double>();
+    c.step_origin = r.get<std::int64_t>();
+  } else {
+    c.time_origin_s = c.time_s;
+    c.step_origin = c.step;
+  }
   c.scene_name = r.get_string();
   c.stage_name = r.get_string();
   c.rng_state = r.get_string();
@@ -234,11 +245,11 @@ Simulation resume(const Checkpoint& c, EngineConfig config, bool positions_only)
     for (Vec3& v : copy.velocities()) v = Vec3{};
     for (Vec3& w : copy.angular_velocities()) w = Vec3{};
     Simulation sim(std::move(config), std::move(copy), false);
-    sim.restore(c.time_s, c.step, {});
+    sim.restore(c.time_s, c.step, {}, c.time_origin_s, c.step_origin);
     return sim;
   }
   Simulation sim(std::move(config), std::move(copy), true);
-  sim.restore(c.time_s, c.step, c.contacts);
+  sim.restore(c.time_s, c.step, c.contacts, c.time_origin_s, c.step_origin);
   return sim;
 }
 

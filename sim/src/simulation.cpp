@@ -369,9 +369,22 @@ Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::restore(double inTime_s, std::int64_t inStep, const std::vector<ContactRecord>& inContacts) {
+  restore(inTime_s, inStep, inContacts, inTime_s, inStep);
+}
+
+void Simulation::restore(double inTime_s, std::int64_t inStep, const std::vector<ContactRecord>& inContacts,
+                         double inTimeOrigin_s, std::int64_t inStepOrigin) {
   Impl& s = *mImpl;
-  s.time = s.time0 = inTime_s;
-  s.step = s.step0 = inStep;
+  s.time = inTime_s;
+  s.step = inStep;
+  s.time0 = inTimeOrigin_s;
+  s.step0 = inStepOrigin;
+  // The origin only holds with the same dt (a new stage may choose another): otherwise the
+  // clock restarts at this point.
+  if (!(s.time0 + static_cast<double>(s.step - s.step0) * s.dt == s.time)) {
+    s.time0 = s.time;
+    s.step0 = s.step;
+  }
   s.kernel->restore(s.p, inContacts);
   s.update_walls(s.time);
   s.rebuild();
@@ -433,6 +446,8 @@ void Simulation::step(std::int64_t inSteps) {
 double Simulation::time_s() const noexcept { return mImpl->time; }
 std::int64_t Simulation::step_count() const noexcept { return mImpl->step; }
 double Simulation::dt_s() const noexcept { return mImpl->dt; }
+double Simulation::time_origin_s() const noexcept { return mImpl->time0; }
+std::int64_t Simulation::step_origin() const noexcept { return mImpl->step0; }
 const std::string& Simulation::dt_reason() const noexcept { return mImpl->dt_reason; }
 KineticEnergy Simulation::kinetic_energy() const { return mImpl->kinetic(); }
 double Simulation::max_overlap_ratio() const noexcept { return mImpl->stats.max_overlap_ratio; }

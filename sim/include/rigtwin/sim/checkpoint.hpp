@@ -3,14 +3,16 @@
 // restarted run continues bit-for-bit. Layout (all little-endian IEEE-754, checked on read):
 //   magic "RIGTWCKP" (8 bytes), u32 version, u32 endianness marker 0x01020304,
 //   f64 1.0 (floating-point format check), u64 particle count, f64 time_s, i64 step,
-//   f64 dt_s, string scene name, string stage name, string rng state,
+//   f64 dt_s, f64 time_origin_s, i64 step_origin (version 2), string scene name, string stage
+//   name, string rng state,
 //   per particle (in the engine's current order): i64 id, u32 type, f64 radius, f64 mass,
 //     3 x f64 position, velocity, angular velocity, force, torque,
 //   u64 contact count, per contact: i64 id_i, i64 id_j, i32 wall, 3 x f64 tangential,
 //     3 x f64 rolling, u8 adhesive,
 //   u64 FNV-1a checksum of everything before it.
 // Strings are u64 length + bytes. A reader rejects a wrong magic, version, byte order, checksum
-// or truncated file with InputError(path, what).
+// or truncated file with InputError(path, what). Version 1 files (without the time origin) are
+// still read; their origin is taken as (time_s, step).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -22,12 +24,16 @@
 
 namespace rigtwin::sim {
 
-inline constexpr std::uint32_t cCheckpointVersion = 1;
+inline constexpr std::uint32_t cCheckpointVersion = 2;
 
 struct Checkpoint {
   double time_s = 0.0;
   std::int64_t step = 0;
   double dt_s = 0.0;
+  /// The run's clock: t = time_origin_s + (step - step_origin) dt. Kept so that a restart
+  /// computes the same t bit for bit (moving walls follow D(t)), rather than t + k dt.
+  double time_origin_s = 0.0;
+  std::int64_t step_origin = 0;
   std::string scene_name;
   std::string stage_name;   ///< the stage that had just finished (or was running)
   std::string rng_state;    ///< textual std::mt19937_64 state, when the run uses one

@@ -78,10 +78,17 @@ class Simulation {
 
   /// Restart: time, step counter and the contact history of a checkpoint. Call before step().
   void restore(double inTime_s, std::int64_t inStep, const std::vector<ContactRecord>& inContacts);
+  /// The same with the original run's clock origin (t = origin + (step - step_origin) dt), so
+  /// that the restarted run computes t, and so the wall positions D(t), bit for bit.
+  void restore(double inTime_s, std::int64_t inStep, const std::vector<ContactRecord>& inContacts,
+               double inTimeOrigin_s, std::int64_t inStepOrigin);
 
   [[nodiscard]] double time_s() const noexcept;
   [[nodiscard]] std::int64_t step_count() const noexcept;
   [[nodiscard]] double dt_s() const noexcept;
+  /// The clock: time_s() = time_origin_s() + (step_count() - step_origin()) dt_s().
+  [[nodiscard]] double time_origin_s() const noexcept;
+  [[nodiscard]] std::int64_t step_origin() const noexcept;
   /// How dt was chosen: "fixed ..." or "auto: 0.2 t_R = ... (Rayleigh limit) < t_H/30 = ...".
   [[nodiscard]] const std::string& dt_reason() const noexcept;
 

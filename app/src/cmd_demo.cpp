@@ -3,22 +3,33 @@
 // and a container, the bundled demo readings entered as experiments (Eq. 8 densities with their
 // uncertainty), sensor runs recorded from the virtual rig at the experiments' settings and from
 // the bundled log, their vibration analysed (IEEE 1057 sine fits), and everything listed.
-// Running it twice adds nothing: every step looks for what it made before.
+// Then the twin: one settled bed of the demo powder in the (scaled) demo container, twin runs of
+// the three experiments that have sensor runs, a small amplitude x frequency sweep for the
+// figures' lines, and report.html. Running it twice adds nothing: every step looks for what it
+// made before (stored simulations are found by their content hash).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <mutex>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "daq_record.hpp"
 #include "db_cli.hpp"
+#include "report_query.hpp"
+#include "twin_cli.hpp"
+#include "twin_run.hpp"
+#include "twin_vibration.hpp"
 #include "rigtwin/daq/vibration_estimate.hpp"
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/sensor_runs.hpp"
@@ -36,7 +47,11 @@ struct DemoArgs {
   std::string examples;  // folder holding experiments/ and logs/; found automatically if empty
   double record_s = 2.0;
   bool json = false;
+  bool twin = true;
+  int jobs = 2;
 };
+
+constexpr const char* cDemoRig = "demo-rig";
 
 // The demo's powder and container (illustrative, stated as such in the readings file).
 constexpr const char* cPowder = "demo-iron-30um";
@@ -100,6 +115,19 @@ std::string demo_note(const std::string& label) { return "demo:" + label; }
 std::map<std::string, std::int64_t> enter_experiments(db::Connection& conn, const std::vector<Reading>& readings,
                                                       int& added) {
   db::ensure_default_rig(conn);
+  if (!db::find_rig(conn, cDemoRig)) {
+    // The paper's rig with the demo's eccentric calibration (setting -> amplitude, an
+    // assumption stated in demo_amplitude_m), so the report can group experiments by amplitude.
+    db::Rig rig = *db::find_rig(conn, "yang2020");
+    rig.name = cDemoRig;
+    rig.note = "the paper's rig with an ASSUMED demo eccentric calibration (A = 7.5 um per setting unit on x and z)";
+    rig.calibration.clear();
+    for (const double setting : {40.0, 70.0}) {
+      for (const char axis : {'x', 'y', 'z'})
+        rig.calibration.push_back({axis, setting, axis == 'y' ? 0.0 : demo_amplitude_m(setting), 0.1});
+    }
+    db::add_rig(conn, rig);
+  }
   if (!db::find_powder(conn, cPowder)) {
     db::Powder p;
     p.name = cPowder;
@@ -127,6 +155,7 @@ std::map<std::string, std::int64_t> enter_experiments(db::Connection& conn, cons
   for (const auto& r : readings) {
     if (ids.count(r.label) != 0) continue;
     db::ExperimentInput in;
+    in.rig = cDemoRig;
     in.powder = cPowder;
     in.container = cContainer;
     in.powder_mass_kg = r.mass_g * 1e-3;
@@ -170,6 +199,118 @@ std::vector<ChannelFit> analyse_run(db::Connection& conn, std::int64_t run_id) {
   return fits;
 }
 
+struct DemoPlan {
+  std::string label;
+  std::string uri;
+};
+
+// Steps 7-8: the twin of each experiment with a sensor run and a small sweep, all on one settled
+// bed, `jobs` DEM runs at a time (each single-threaded). Small on purpose (about 600 particles,
+// 4 cycles, softened modulus): the whole demo stays within a few minutes on two cores.
+void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
+                    const std::map<std::string, std::int64_t>& ids,
+                    const std::map<std::int64_t, std::int64_t>& run_of_experiment, int jobs, std::ostringstream& text,
+                    nlohmann::json& out) {
+  TwinCliArgs size;
+  size.particles = 600;
+  size.cycles = 4.0;
+  size.max_vibration_s = 0.35;
+  const TwinOptions o = make_twin_options(size);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const TwinContext settle_ctx = make_twin_context(db_file.string(), 2);
+  const TwinContext ctx = make_twin_context(db_file.string(), 1);
+  db::Powder powder;
+  db::Container container;
+  TwinBed bed_plan;
+  std::vector<TwinRunRequest> requests;
+  with_db_errors([&] {
+    auto conn = open_db_for_read(db_file.string());
+    powder = *db::find_powder(conn, cPowder);
+    container = *db::find_container(conn, cContainer);
+    bed_plan = plan_shared_bed(conn, ctx, powder, container, o);
+    for (const auto& p : plan) {
+      const std::int64_t id = ids.at(p.label);
+      if (run_of_experiment.count(id) == 0) continue;
+      TwinRunRequest q;
+      q.kind = db::SimulationKind::twin;
+      q.experiment_id = id;
+      q.powder_id = powder.id;
+      q.container_id = container.id;
+      q.axes = measured_vibration(conn, db::get_experiment(conn, id)).twin_axes();
+      requests.push_back(q);
+    }
+  });
+  for (const double a_mm : {0.3, 0.525}) {
+    for (const double f : {10.0, 20.0, 30.0}) {
+      TwinRunRequest q;
+      q.kind = db::SimulationKind::sweep;
+      q.powder_id = powder.id;
+      q.container_id = container.id;
+      q.series_name = "demo sweep";
+      q.axes = {{'x', a_mm * 1e-3, f, 0.0}, {'z', a_mm * 1e-3, f, 0.0}};
+      requests.push_back(q);
+    }
+  }
+  const SettledBedHandle bed = ensure_settled_bed(settle_ctx, powder, container, bed_plan, o);
+  std::vector<TwinRunOutcome> outcomes(requests.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  ProgressLine line("demo twins");
+  std::vector<double> frac(requests.size(), 0.0);
+  auto worker = [&] {
+    for (std::size_t k = next++; k < requests.size(); k = next++) {
+      try {
+        outcomes[k] = run_twin(ctx, bed, o, requests[k], [&](double f, double) {
+          const std::lock_guard lock(mutex);
+          frac[k] = f;
+          double sum = 0.0;
+          for (const double x : frac) sum += x;
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+          line.update(sum / static_cast<double>(frac.size()), el);
+        });
+        const std::lock_guard lock(mutex);
+        frac[k] = 1.0;
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+        next = requests.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  int ran = 0;
+  for (const auto& o2 : outcomes) ran += o2.reused ? 0 : 1;
+  text << fmt::format("7. Twin: settled bed {} ({} particles, {}), {} runs ({} new, {} reused) in {:.0f} s\n",
+                      bed.checkpoint_path, bed_plan.particle_count, bed.reused ? "reused" : "settled now",
+                      outcomes.size(), ran, outcomes.size() - static_cast<std::size_t>(ran), wall);
+  for (const auto& n : bed_plan.notes) text << "   " << n << '\n';
+  text << fmt::format("   {:>5} {:>10} {:>8} {:>8} {:>7} {:>7} {:>7} {:>9} {:>7}\n", "sim", "experiment", "A (mm)",
+                      "f (Hz)", "A", "B", "C", "bulk Eq.8", "wall s");
+  out["twin"] = {{"settled_bed", bed.checkpoint_path}, {"particles", bed_plan.particle_count},
+                 {"wall_s", wall}, {"runs_new", ran}, {"runs", nlohmann::json::array()}};
+  for (const auto& oc : outcomes) {
+    const auto& r = oc.record;
+    auto v = [&](const char* k) {
+      const auto x = r.result(k);
+      return x ? fmt::format("{:.4f}", *x) : std::string("n/a");
+    };
+    const auto& m = r.motion.back();
+    text << fmt::format("   {:>5} {:>10} {:>8.3f} {:>8.2f} {:>7} {:>7} {:>7} {:>9} {:>7.1f}\n", oc.simulation_id,
+                        r.experiment_id ? fmt::format("#{}", *r.experiment_id) : std::string("sweep"),
+                        m.amplitude_m * 1e3, m.frequency_hz, v("packing_density_a"), v("packing_density_b"),
+                        v("packing_density_c"), v("packing_density_bulk_eq8"), r.wall_s);
+    auto j = simulation_json(r, oc.reused);
+    j.erase("physics");
+    out["twin"]["runs"].push_back(j);
+  }
+  text << fmt::format("8. Sweep 'demo sweep': A = 0.3, 0.525 mm x f = 10, 20, 30 Hz on x and z (the report's lines)\n");
+}
+
 void run_demo(const DemoArgs& a) {
   const fs::path examples = find_examples(a.examples);
   fs::create_directories(a.dir);
@@ -202,8 +343,7 @@ void run_demo(const DemoArgs& a) {
                       readings.size() - static_cast<std::size_t>(added));
 
   // 4. Sensor runs: the virtual rig at three of the experiments' settings, and the bundled log.
-  struct Planned { std::string label; std::string uri; };
-  std::vector<Planned> plan;
+  std::vector<DemoPlan> plan;
   for (const auto& r : readings) {
     if (r.label != "ecc40-15hz" && r.label != "ecc40-25hz" && r.label != "ecc70-20hz") continue;
     const double a_mm = demo_amplitude_m(r.setting) * 1e3;
@@ -286,8 +426,15 @@ void run_demo(const DemoArgs& a) {
       out["experiments"].push_back(je);
     }
   });
-  text << fmt::format("Everything is in {} (inspect with `rigtwin experiment list --db {}`).\n", db_file.string(),
-                      db_file.string());
+  if (a.twin) run_demo_twins(db_file, plan, ids, run_of_experiment, a.jobs, text, out);
+  const fs::path report = fs::path(a.dir) / "report.html";
+  write_report_file(db_file.string(), ReportSelection{}, report.string());
+  text << fmt::format("9. Report: {} (open it in a browser; inline SVG, no network)\n", report.string());
+  out["report"] = report.string();
+  text << fmt::format("Everything is in {} (inspect with `rigtwin experiment list --db {}`, `rigtwin twin list --db "
+                      "{}`); twin outputs (checkpoint, VTK, series.csv) under {}.\n",
+                      db_file.string(), db_file.string(), db_file.string(), (fs::path(a.dir) / "twin").string());
+  out["twin_dir"] = (fs::path(a.dir) / "twin").string();
   out["db"] = db_file.string();
   out["experiments_added"] = added;
   out["runs_recorded"] = recorded;
@@ -309,6 +456,8 @@ void add_demo_command(CLI::App& root) {
   cmd->add_option("--record-s", args->record_s, "length of each virtual-rig recording (s)")->capture_default_str()
       ->check(CLI::Range(0.5, 60.0));
   cmd->add_flag("--json", args->json, "print a JSON summary");
+  cmd->add_flag("!--no-twin", args->twin, "skip the twin runs (report without simulations)");
+  cmd->add_option("--jobs", args->jobs, "twin runs at once")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->callback([args] { run_demo(*args); });
 }
 

@@ -15,6 +15,10 @@ void add_container_command(CLI::App& root);   // cmd_container.cpp  (db/)
 void add_daq_command(CLI::App& root);         // cmd_daq.cpp        (daq/ -> db/)
 void add_daq_analyze_subcommand(CLI::App& daq);  // cmd_daq_analyze.cpp, called by add_daq_command
 void add_sim_command(CLI::App& root);         // cmd_sim.cpp        (sim/)
+void add_twin_command(CLI::App& root);        // cmd_twin.cpp       (db -> sim -> db)
+void add_sweep_command(CLI::App& root);       // cmd_sweep.cpp      (parameter grids)
+void add_report_command(CLI::App& root);      // cmd_report.cpp     (HTML report)
+void add_export_command(CLI::App& root);      // cmd_export.cpp     (CSV, VTK)
 void add_demo_command(CLI::App& root);        // cmd_demo.cpp       (the main job)
 
 }  // namespace rigtwin::app

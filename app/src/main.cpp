@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   rigtwin::app::add_container_command(root);
   rigtwin::app::add_daq_command(root);
   rigtwin::app::add_sim_command(root);
+  rigtwin::app::add_twin_command(root);
+  rigtwin::app::add_sweep_command(root);
+  rigtwin::app::add_report_command(root);
+  rigtwin::app::add_export_command(root);
   rigtwin::app::add_demo_command(root);
 
   try {

@@ -207,6 +207,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
         write_vtk_particles(p, sim->particles(), t);
         next_vtk = t + s.output.vtk_interval_s;
       }
+      if (opts.on_check) opts.on_check(*sim, StageCheck{k, &st, sr.start_time_s, done, max_steps, b.mean_diameter_m});
       if (done < min_steps) continue;
       if (st.kind == StageSpec::Kind::settle && st.kinetic_energy_below_j > 0.0 && ke.total_j() < st.kinetic_energy_below_j) {
         sr.stop_reason = "kinetic energy " + fmt(ke.total_j()) + " J < " + fmt(st.kinetic_energy_below_j) + " J";

@@ -28,7 +28,7 @@ TEST(Schema, MigratesAnEmptyFileToTheLatestVersion) {
     EXPECT_EQ(schema_version(db), latest_schema_version());
   }
   Connection db(dir.file(), OpenMode::read_only);  // persisted, not just in the connection
-  EXPECT_EQ(schema_version(db), 3);
+  EXPECT_EQ(schema_version(db), latest_schema_version());
   for (const char* t : {"rigs", "rig_motors", "eccentric_calibration", "powders", "powder_psd_points", "containers",
                         "experiments", "height_readings", "experiment_densities", "sensor_runs", "sensor_samples",
                         "sensor_quarantine", "sensor_events", "simulations", "simulation_results",

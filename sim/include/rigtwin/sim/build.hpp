@@ -4,6 +4,7 @@
 // with their stop criteria) that takes the measurements on a schedule and writes the outputs.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,9 +66,23 @@ struct StageReport {
   double packing_fraction = 0.0;   ///< peer region at the end (NaN if not measurable)
 };
 
+/// Where a run stands at one of its stage checks (every stage's check_interval_s), for callers
+/// that measure along the way (the twin's A/B/C time series) or report progress.
+struct StageCheck {
+  std::size_t stage_index = 0;
+  const StageSpec* stage = nullptr;
+  double stage_start_s = 0.0;
+  std::int64_t steps_done = 0;     ///< in this stage
+  std::int64_t max_steps = 0;      ///< this stage's limit (it may stop earlier)
+  double mean_diameter_m = 0.0;    ///< of the bed, as measure_bed() wants it
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;   ///< empty: write no files
   int threads = 0;                 ///< > 0 overrides the scene
+  /// Called after every stage check (before the stop criteria), on the calling thread. It may
+  /// read the simulation (e.g. measure_bed) but not change it; an exception it throws ends the run.
+  std::function<void(const Simulation&, const StageCheck&)> on_check;
 };
 
 struct RunReport {

@@ -1,0 +1,48 @@
+#pragma once
+// Flags shared by `twin run`, `sweep` and `demo` (the twin's size, length and time step), the
+// stderr progress line with its estimate of time left, and the JSON of a stored run.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "rigtwin/db/simulations.hpp"
+#include "twin_scene.hpp"
+
+namespace rigtwin::app {
+
+struct TwinCliArgs {
+  std::string scene;               ///< --scene BASE
+  std::int64_t particles = 800;
+  double cycles = 6.0;
+  double dt_s = 2e-6;
+  double max_vibration_s = 0.6;
+  std::uint64_t seed = 12345;
+};
+
+void add_twin_size_options(CLI::App* cmd, TwinCliArgs& args);
+/// Validates the flags and loads --scene BASE (InputError("--scene", ...) when it cannot be used).
+[[nodiscard]] TwinOptions make_twin_options(const TwinCliArgs& args);
+
+/// Rate-limited progress on stderr (spdlog info): "<what>: 42 % ... ~12 s left".
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string what, double every_s = 2.0) : mWhat(std::move(what)), mEvery(every_s) {}
+  /// fraction in [0, 1] of the work, elapsed wall seconds since it started.
+  void update(double fraction, double elapsed_s, const std::string& detail = {});
+
+ private:
+  std::string mWhat;
+  double mEvery;
+  double mLast = -1e9;
+  std::mutex mMutex;
+};
+
+/// {"simulation_id", "reused", "kind", "particles", "wall_s", "dt_s", results with units in
+/// the keys, motion per axis (amplitude_mm, frequency_hz, phase_rad), "output_dir"}.
+[[nodiscard]] nlohmann::json simulation_json(const db::SimulationRecord& record, bool reused);
+/// One text line per result.
+[[nodiscard]] std::string simulation_text(const db::SimulationRecord& record, bool reused);
+
+}  // namespace rigtwin::app

@@ -1,0 +1,69 @@
+#pragma once
+// A small lab database for the twin CLI tests, made through the db API and the real binary: a
+// 300 um mono powder in a 30 mm container filled 10 mm high (the scaled twin then holds ~140
+// particles at the 20-radii limit, so a run takes a few seconds), one experiment with Eq. 8
+// heights, and a virtual-rig sensor run of its top table (x and z at 20 Hz, 0.3 mm).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/schema.hpp"
+#include "run_cli.hpp"
+
+namespace rigtwin::test {
+
+inline std::int64_t add_twin_experiment(db::Connection& conn, const std::string& powder, const std::string& container,
+                                        double mass_kg = 0.031) {
+  const double height_mm = 10.0;
+  db::ExperimentInput in;
+  in.powder = powder;
+  in.container = container;
+  in.powder_mass_kg = mass_kg;  // 0.031 kg: phi ~ 0.55 at 10 mm in 30 mm
+  in.inverter_frequency_hz = {20.0, 0.0, 20.0};
+  in.eccentric_setting = {40.0, 0.0, 40.0};
+  in.vibration_duration_s = 30.0;
+  for (int i = 0; i < 10; ++i) {
+    in.heights_before_m.push_back(height_mm * 1e-3 * (1.0 + 0.001 * i));
+    in.heights_after_m.push_back(height_mm * 0.95e-3);
+  }
+  return db::add_experiment(conn, in);
+}
+
+inline void make_twin_lab(const std::string& file) {
+  db::Connection conn = db::open_database(file);
+  db::ensure_default_rig(conn);
+  db::Powder p;
+  p.name = "steel300";
+  p.material_key = "316L";
+  p.particle_density_kg_m3 = 7980.0;
+  p.psd_kind = db::PsdKind::mono;
+  p.psd_diameter_m = 300e-6;
+  db::add_powder(conn, p);
+  db::Container c;
+  c.name = "c30";
+  c.inner_diameter_m = 30e-3;
+  c.height_m = 60e-3;
+  db::add_container(conn, c);
+  ASSERT_EQ(add_twin_experiment(conn, "steel300", "c30"), 1);
+}
+
+/// Records a virtual-rig run of `channels` for experiment `id` through the CLI.
+inline void record_virtual_run(const std::string& file, std::int64_t id, const std::string& channels = "top.x,top.z") {
+  const auto r = run_cli({"daq", "record", "--db", file, "--experiment", std::to_string(id), "--quiet", "--source",
+                          "virtual:?channels=" + channels +
+                              "&fx=20&fz=20&ax_mm=0.3&az_mm=0.3&noise_mm=0.002&rate_hz=2000&duration_s=1.5&seed=3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+inline std::int64_t count_rows(const std::string& file, const std::string& sql) {
+  db::Connection conn(file, db::OpenMode::read_only);
+  db::Statement st = conn.prepare(sql);
+  st.step();
+  return st.column_int64(0);
+}
+
+/// Flags that keep a twin run to a few seconds.
+inline std::vector<std::string> small_twin_flags() { return {"--particles", "150", "--cycles", "1"}; }
+
+}  // namespace rigtwin::test

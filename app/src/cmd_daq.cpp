@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,7 +27,7 @@ namespace {
 struct DaqArgs {
   std::string source = "virtual:";
   std::string db = cDefaultDbFile;
-  std::string experiment, duration_s, log_out, out, start_time;
+  std::string experiment, duration_s, log_out, out, start_time, queue_mb, lock_timeout_s;
   bool quiet = false;
   bool json = false;
 };
@@ -45,11 +46,23 @@ void run_record(const DaqArgs& a) {
     o.experiment_id = static_cast<std::int64_t>(id);
   }
   if (!a.duration_s.empty()) o.duration_s = require_positive(parse_number(a.duration_s, "--duration-s"), "--duration-s");
+  if (!a.queue_mb.empty()) {
+    const double mb = require_positive(parse_number(a.queue_mb, "--queue-mb"), "--queue-mb");
+    if (mb > 65536) throw InputError("--queue-mb", fmt::format("at most 65536 MiB, got {}", a.queue_mb));
+    o.queue_bytes = static_cast<std::size_t>(mb * 1024 * 1024);
+  }
+  if (!a.lock_timeout_s.empty()) {
+    const double s = require_non_negative(parse_number(a.lock_timeout_s, "--lock-timeout-s"), "--lock-timeout-s");
+    if (s > 86400) throw InputError("--lock-timeout-s", fmt::format("at most 86400 s, got {}", a.lock_timeout_s));
+    o.busy_timeout_ms = static_cast<int>(std::lround(s * 1000));
+  }
   const RecordResult r = record_run(o);
   if (a.json) {
     print_json({{"run_id", r.run_id}, {"status", r.status}, {"samples", r.samples}, {"values", r.values},
                 {"bad_lines", r.bad_lines}, {"events", r.events}, {"stream_duration_s", r.stream_s},
-                {"wall_time_s", r.wall_s}, {"stale_runs_aborted", r.stale_runs_aborted}, {"db", a.db}});
+                {"wall_time_s", r.wall_s}, {"stale_runs_aborted", r.stale_runs_aborted}, {"db", a.db},
+                {"backpressure_events", r.backpressure_events}, {"read_paused_s", r.read_paused_s},
+                {"queue_high_water_bytes", r.queue_high_water_bytes}});
   } else if (r.run_id == 0) {
     std::cout << "nothing recorded: no samples arrived from " << a.source << '\n';
   } else {
@@ -150,6 +163,10 @@ void add_daq_command(CLI::App& root) {
   rec->add_option("--experiment", args->experiment, "experiment id this run belongs to");
   rec->add_option("--duration-s", args->duration_s, "stop after this much stream time (s)");
   rec->add_option("--log-out", args->log_out, "also write the samples to this CSV log");
+  rec->add_option("--queue-mb", args->queue_mb, "memory between reading and writing (MiB, default 64); when full, "
+                                              "reading pauses and a backpressure event is recorded");
+  rec->add_option("--lock-timeout-s", args->lock_timeout_s, "wait this long for another process's write lock at "
+                                                          "start (s, default 5)");
   rec->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   rec->add_flag("--json", args->json, "print the summary as JSON");
   rec->callback([args] { run_record(*args); });

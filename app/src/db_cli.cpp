@@ -11,9 +11,9 @@ namespace rigtwin::app {
 namespace {
 
 /// The schema checks name the file; on the command line they belong to --db.
-db::Connection open_as_flag(const std::string& file, db::OpenMode mode) {
+db::Connection open_as_flag(const std::string& file, db::OpenMode mode, int busy_timeout_ms = 5000) {
   try {
-    return db::open_database(file, mode);
+    return db::open_database(file, mode, busy_timeout_ms);
   } catch (const InputError& e) {
     if (e.where() == file) throw InputError("--db", e.what());
     throw;
@@ -22,8 +22,8 @@ db::Connection open_as_flag(const std::string& file, db::OpenMode mode) {
 
 }  // namespace
 
-db::Connection open_db_for_write(const std::string& file) {
-  return open_as_flag(file, db::OpenMode::read_write_create);
+db::Connection open_db_for_write(const std::string& file, int busy_timeout_ms) {
+  return open_as_flag(file, db::OpenMode::read_write_create, busy_timeout_ms);
 }
 
 db::Connection open_db_for_read(const std::string& file) {

@@ -12,7 +12,8 @@ namespace rigtwin::app {
 inline constexpr const char* cDefaultDbFile = "rigtwin.db";
 
 /// Creates the file if missing and migrates it (add, record).
-[[nodiscard]] db::Connection open_db_for_write(const std::string& file);
+/// `busy_timeout_ms`: how long to wait for another process's write lock before giving up.
+[[nodiscard]] db::Connection open_db_for_write(const std::string& file, int busy_timeout_ms = 5000);
 /// The file must exist; opened writable when possible (so an old schema is migrated), else
 /// read-only (list, show, export on a write-protected file).
 [[nodiscard]] db::Connection open_db_for_read(const std::string& file);

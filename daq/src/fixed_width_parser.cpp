@@ -109,6 +109,12 @@ FixedWidthSpec parse_fixed_width_spec(const std::vector<std::pair<std::string, s
     } else if (key == "rate_hz") {
       const auto r = parse_double(trim(value));
       if (!r || !std::isfinite(*r) || *r <= 0.0) throw InputError(item_where, fmt::format("expected a rate > 0 Hz, got '{}'", value));
+      // One sample per tick at most, one per kMaxAbsTick ticks at least (fuzz finding: a rate
+      // of 1e-300 Hz made every tick overflow).
+      if (*r > 1.0 / spec.tick_resolution_s || *r < 1.0 / (static_cast<double>(kMaxAbsTick) * spec.tick_resolution_s))
+        throw InputError(item_where, fmt::format("expected a rate between {:.3g} Hz and {:.3g} Hz, got '{}'",
+                                                 1.0 / (static_cast<double>(kMaxAbsTick) * spec.tick_resolution_s),
+                                                 1.0 / spec.tick_resolution_s, value));
       spec.sample_rate_hz = *r;
     } else if (key == "counter") {
       spec.counter_field = parse_index(trim(value), item_where, "counter field");
@@ -205,6 +211,11 @@ void FixedWidthParser::feed(std::string_view inLine, ReadBatch& out) {
     const auto n = parse_double(text);
     if (!n || !std::isfinite(*n)) {
       reject(fmt::format("sample counter: not a number: '{}'", text));
+      return;
+    }
+    // Fuzz finding: a counter of 1e300 made llround overflow and the tick arithmetic with it.
+    if (std::abs(*n * mTicksPerSample) > static_cast<double>(kMaxAbsTick)) {
+      reject(fmt::format("sample counter out of range: '{}'", text));
       return;
     }
     sample_number = *n;

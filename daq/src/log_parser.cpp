@@ -118,8 +118,16 @@ void LogLineParser::parse_metadata(std::string_view inLine) {
     if (!f || !std::isfinite(*f) || *f <= 0.0) {
       throw InputError(where(), fmt::format("sample_rate_hz must be a number > 0, got '{}'", value));
     }
-    const auto interval = std::llround(1.0 / (*f * mResolution_s));
-    mTiming = TimingMonitor(mResolution_s, interval > 0 ? std::optional<std::int64_t>(interval) : std::nullopt);
+    // An interval of 1 ... kMaxAbsTick ticks; the ratio is checked before llround (fuzz finding:
+    // 2e-13 Hz gave an interval whose multiples overflowed).
+    const double interval_ticks = 1.0 / (*f * mResolution_s);
+    if (!(interval_ticks >= 0.5) || interval_ticks > static_cast<double>(kMaxAbsTick)) {
+      throw InputError(where(), fmt::format("sample_rate_hz must lie between {:.3g} Hz and {:.3g} Hz (one sample per "
+                                            "tick of {} s), got '{}'",
+                                            1.0 / (static_cast<double>(kMaxAbsTick) * mResolution_s),
+                                            1.0 / mResolution_s, mResolution_s, value));
+    }
+    mTiming = TimingMonitor(mResolution_s, std::llround(interval_ticks));
   }
   mMetadata.set(std::move(key), std::move(value));
 }
@@ -185,8 +193,14 @@ void LogLineParser::parse_row(std::string_view inLine, ReadBatch& out) {
     reject(fmt::format("time_s: not a number: '{}'", time_text));
     return;
   }
-  if (!std::isfinite(*t) || std::abs(*t / mResolution_s) > 9e18) {  // also keeps llround in range
+  if (!std::isfinite(*t)) {
     reject(fmt::format("time_s: not a finite time: '{}'", time_text));
+    return;
+  }
+  // Keeps llround and the timing monitor's tick arithmetic in range (fuzz finding, kMaxAbsTick).
+  if (std::abs(*t / mResolution_s) > static_cast<double>(kMaxAbsTick)) {
+    reject(fmt::format("time_s: out of range: '{}' (at most {:.4g} s)", time_text,
+                       static_cast<double>(kMaxAbsTick) * mResolution_s));
     return;
   }
   for (std::size_t c = 0; c < mChannels.size(); ++c) {

@@ -6,8 +6,8 @@
 
 namespace rigtwin::daq {
 namespace {
-constexpr std::array<std::string_view, 5> cEventNames{"gap", "reconnect", "out_of_order", "rate_change",
-                                                      "dropout"};
+constexpr std::array<std::string_view, 6> cEventNames{"gap", "reconnect", "out_of_order", "rate_change",
+                                                      "dropout", "backpressure"};
 }
 
 std::optional<std::size_t> SampleBlock::column_of(const Channel& channel) const noexcept {

@@ -20,7 +20,9 @@ bool agrees(std::int64_t a, std::int64_t ref, double tolerance) {
 }  // namespace
 
 TimingMonitor::TimingMonitor(double inTickResolution_s, std::optional<std::int64_t> inNominalInterval_ticks)
-    : mResolution_s(inTickResolution_s), mNominal(inNominalInterval_ticks.value_or(0)) {}
+    : mResolution_s(inTickResolution_s), mNominal(inNominalInterval_ticks.value_or(0)) {
+  if (mNominal < 0 || mNominal > kMaxAbsTick) mNominal = 0;  // no sane rate: learn it instead
+}
 
 double TimingMonitor::rate_hz(std::int64_t inInterval) const {
   return 1.0 / (static_cast<double>(inInterval) * mResolution_s);
@@ -34,6 +36,11 @@ void TimingMonitor::report_gap(std::int64_t inFrom, std::int64_t inTo, std::vect
 }
 
 bool TimingMonitor::observe(std::int64_t inTick, std::vector<StreamEvent>& outEvents) {
+  if (inTick > kMaxAbsTick || inTick < -kMaxAbsTick) {
+    outEvents.push_back({inTick, EventKind::out_of_order,
+                         fmt::format("time out of range: t = {:.9g} s", static_cast<double>(inTick) * mResolution_s)});
+    return false;
+  }
   if (!mLast) {
     mLast = inTick;
     return true;

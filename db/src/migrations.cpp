@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 3> cMigrations = {
+constexpr std::array<std::string_view, 4> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -185,6 +185,14 @@ CREATE TABLE simulation_series (
 );
 CREATE INDEX simulation_series_by_name ON simulation_series(simulation_id, name, t_s);
 )sql",
+    // 3 -> 4: who records a run (issue 7). Liveness itself is a kernel lock on byte `id` of the
+    // "<db>-live" file (run_liveness.hpp); these columns only tell a person which process on which
+    // host holds it and when it last committed.
+    R"sql(
+ALTER TABLE sensor_runs ADD COLUMN recorder_pid INTEGER;
+ALTER TABLE sensor_runs ADD COLUMN recorder_host TEXT;
+ALTER TABLE sensor_runs ADD COLUMN last_commit_at TEXT;
+)sql",
 };
 
 }  // namespace
@@ -223,8 +231,8 @@ void migrate(Connection& db, int target_version) {
   }
 }
 
-Connection open_database(const std::string& file, OpenMode mode) {
-  Connection db(file, mode);
+Connection open_database(const std::string& file, OpenMode mode, int busy_timeout_ms) {
+  Connection db(file, mode, busy_timeout_ms);
   migrate(db);
   return db;
 }

@@ -11,11 +11,19 @@
 #include <stdexcept>
 
 #include "rigtwin/db/schema.hpp"
+
+#include <unistd.h>
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::db {
 
 namespace {
+
+std::string host_name() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "?";
+  return buf;
+}
 
 bool valid_channel(std::string_view c) {
   const auto dot = c.find('.');
@@ -129,19 +137,27 @@ SensorRunWriter::SensorRunWriter(Connection& db, const SensorRunInfo& info, std:
           std::chrono::duration<double>(std::max(0.0, max_batch_age_s)))),
       mInsertSample(db, "INSERT INTO sensor_samples (run_id, seq, tick, values_le) VALUES (?, ?, ?, ?)"),
       mInsertQuarantine(db, "INSERT INTO sensor_quarantine (run_id, line_number, raw, reason) VALUES (?, ?, ?, ?)"),
-      mInsertEvent(db, "INSERT INTO sensor_events (run_id, tick, kind, detail) VALUES (?, ?, ?, ?)") {
+      mInsertEvent(db, "INSERT INTO sensor_events (run_id, tick, kind, detail) VALUES (?, ?, ?, ?)"),
+      mTouchRun(db, "UPDATE sensor_runs SET last_commit_at = ? WHERE id = ?") {
   validate(db, info);
+  // The row and the liveness lock appear together: the lock is taken inside the transaction that
+  // inserts the row, so no other process ever sees this run 'running' without a live recorder.
+  Transaction tx(db);
   Statement st = db.prepare(
       "INSERT INTO sensor_runs (experiment_id, source_uri, channels, tick_resolution_s, status, "
-      "started_at, metadata_json) VALUES (?, ?, ?, ?, 'running', ?, ?)");
+      "started_at, metadata_json, recorder_pid, recorder_host) VALUES (?, ?, ?, ?, 'running', ?, ?, ?, ?)");
   st.bind(1, info.experiment_id)
       .bind(2, info.source_uri)
       .bind(3, join_channels(info.channels))
       .bind(4, info.tick_resolution_s)
       .bind(5, utc_now_iso8601())
-      .bind(6, info.metadata_json);
+      .bind(6, info.metadata_json)
+      .bind(7, static_cast<std::int64_t>(::getpid()))
+      .bind(8, host_name());
   st.run();
   mRunId = db.last_insert_rowid();
+  mLiveness = RunLivenessLock(db.handle(), db.file(), mRunId);
+  tx.commit();
   const std::size_t reserve = std::min<std::size_t>(mBatchRows, 1 << 16);
   mTicks.reserve(reserve);
   mValues.reserve(reserve * mChannels);
@@ -207,6 +223,8 @@ void SensorRunWriter::flush() {
     mInsertEvent.bind(1, mRunId).bind(2, e.tick).bind(3, e.kind).bind(4, e.detail);
     mInsertEvent.run();
   }
+  mTouchRun.bind(1, utc_now_iso8601()).bind(2, mRunId);
+  mTouchRun.run();
   tx.commit();
   mSamplesWritten += mTicks.size() * mChannels;
   mTicks.clear();
@@ -223,6 +241,7 @@ void SensorRunWriter::finish(RunStatus status) {
   st.bind(1, to_string(status)).bind(2, utc_now_iso8601()).bind(3, mRunId);
   st.run();
   mFinished = true;
+  mLiveness.release();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -327,19 +346,39 @@ std::vector<QuarantinedLine> load_quarantined_lines(Connection& db, std::int64_t
   return out;
 }
 
+std::vector<std::int64_t> running_runs(Connection& db, bool live) {
+  Statement st = db.prepare("SELECT id FROM sensor_runs WHERE status = 'running' ORDER BY id");
+  std::vector<std::int64_t> out;
+  while (st.step()) {
+    const std::int64_t id = st.column_int64(0);
+    if (run_has_live_recorder(db.handle(), db.file(), id) == live) out.push_back(id);
+  }
+  return out;
+}
+
 int mark_stale_runs_aborted(Connection& db) {
+  // Inside the write lock: a recorder creating its run takes its liveness lock before its
+  // INSERT commits, so every 'running' row seen here either has a live lock or never will.
   Transaction tx(db);
+  const auto stale = running_runs(db, false);
   // Leave an event saying when and why, at the run's last stored tick, so the history is clear.
   Statement ev = db.prepare(
       "INSERT INTO sensor_events (run_id, tick, kind, detail) "
       "SELECT r.id, coalesce((SELECT max(tick) FROM sensor_samples s WHERE s.run_id = r.id), 0), "
-      "'aborted', 'run left running by a process that ended without finishing; marked aborted at ' || ? "
-      "FROM sensor_runs r WHERE r.status = 'running'");
-  ev.bind(1, utc_now_iso8601());
-  ev.run();
-  Statement st = db.prepare("UPDATE sensor_runs SET status = 'aborted' WHERE status = 'running'");
-  st.run();
-  const int n = db.changes();
+      "'aborted', 'run left running by a process that ended without finishing (pid ' || "
+      "coalesce(r.recorder_pid, '?') || ' on ' || coalesce(r.recorder_host, '?') || ', last commit ' || "
+      "coalesce(r.last_commit_at, 'none') || '); marked aborted at ' || ? "
+      "FROM sensor_runs r WHERE r.id = ?");
+  Statement st = db.prepare("UPDATE sensor_runs SET status = 'aborted' WHERE id = ? AND status = 'running'");
+  const std::string now = utc_now_iso8601();
+  int n = 0;
+  for (const std::int64_t id : stale) {
+    ev.bind(1, now).bind(2, id);
+    ev.run();
+    st.bind(1, id);
+    st.run();
+    n += db.changes();
+  }
   tx.commit();
   return n;
 }

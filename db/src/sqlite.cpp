@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -12,12 +13,24 @@ namespace rigtwin::db {
 
 namespace {
 
+/// The OS error behind an I/O failure ("File too large", "No space left on device"), if any.
+std::string system_error_of(sqlite3* db, int rc) {
+  const int primary = rc & 0xff;
+  if (!db || (primary != SQLITE_IOERR && primary != SQLITE_FULL && primary != SQLITE_CANTOPEN)) return {};
+  const int err = sqlite3_system_errno(db);
+  return err != 0 ? std::string("; OS: ") + std::strerror(err) : std::string();
+}
+
 std::string describe(int rc, const std::string& file, std::string_view detail) {
   // Friendlier words for the failures a user can fix; the SQLite text follows in brackets.
   std::string what;
   switch (rc & 0xff) {
     case SQLITE_BUSY:
-    case SQLITE_LOCKED: what = "database is locked by another connection or process"; break;
+    case SQLITE_LOCKED:
+      what = "database is locked by another connection or process (it held the write lock longer than "
+             "the busy timeout; retry when it is done)";
+      break;
+    case SQLITE_IOERR: what = "disk I/O error (disk full, file size limit or a failing device)"; break;
     case SQLITE_READONLY: what = "database is read-only"; break;
     case SQLITE_CANTOPEN: what = "cannot open the database file"; break;
     case SQLITE_NOTADB: what = "file is not an SQLite database"; break;
@@ -105,6 +118,7 @@ Connection& Connection::operator=(Connection&& other) noexcept {
 
 void Connection::fail(int rc, std::string_view context) const {
   std::string detail = mDb ? sqlite3_errmsg(mDb) : sqlite3_errstr(rc);
+  detail += system_error_of(mDb, rc);
   if (!context.empty()) detail += std::string("; in: ") + std::string(context.substr(0, 120));
   throw Error(rc, mFile, describe(rc, mFile, detail));
 }
@@ -115,6 +129,7 @@ void Connection::exec(std::string_view sql) {
   const int rc = sqlite3_exec(mDb, text.c_str(), nullptr, nullptr, &err);
   if (rc != SQLITE_OK) {
     std::string detail = err ? err : sqlite3_errstr(rc);
+    detail += system_error_of(mDb, rc);
     sqlite3_free(err);
     throw Error(sqlite3_extended_errcode(mDb), mFile,
                 describe(rc, mFile, detail + "; in: " + text.substr(0, 120)));

@@ -51,7 +51,9 @@ struct LineError {
   std::string reason;            ///< e.g. "expected 4 fields, got 3 (truncated line)"
 };
 
-enum class EventKind { gap, reconnect, out_of_order, rate_change, dropout };
+/// backpressure: the recorder could not write as fast as the source delivered (its queue filled;
+/// reading paused), reported instead of dropping anything.
+enum class EventKind { gap, reconnect, out_of_order, rate_change, dropout, backpressure };
 [[nodiscard]] std::string_view to_string(EventKind kind) noexcept;
 [[nodiscard]] std::optional<EventKind> parse_event_kind(std::string_view text) noexcept;
 

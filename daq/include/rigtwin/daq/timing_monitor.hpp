@@ -10,16 +10,22 @@
 
 namespace rigtwin::daq {
 
+/// The largest tick magnitude a stream may carry: 2^60 ticks (36 000 years at 1 µs). Parsers
+/// reject times beyond it, so every difference, sum and small multiple of ticks the monitor
+/// forms fits in 64 bits (found by fuzz/fuzz_log_line and fuzz_fixed_width: signed overflow).
+inline constexpr std::int64_t kMaxAbsTick = std::int64_t{1} << 60;
+
 class TimingMonitor {
  public:
   /// @param inTickResolution_s s per tick, to word events in Hz and s
   /// @param inNominalInterval_ticks expected spacing if known (e.g. from `sample_rate_hz`
-  ///        metadata); otherwise it is learnt from the first consistent intervals
+  ///        metadata); otherwise it is learnt from the first consistent intervals. One outside
+  ///        1 ... kMaxAbsTick counts as unknown.
   explicit TimingMonitor(double inTickResolution_s = kDefaultTickResolution_s,
                          std::optional<std::int64_t> inNominalInterval_ticks = std::nullopt);
 
   /// Judges the next sample's tick. Returns false (and appends an out_of_order event) if the
-  /// tick does not increase: the caller must not store that row as a sample. Gap and rate-change
+  /// tick does not increase or lies beyond ±kMaxAbsTick: the caller must not store that row. Gap and rate-change
   /// events are appended once they are certain, which may be a few samples later; their tick is
   /// where they began.
   bool observe(std::int64_t inTick, std::vector<StreamEvent>& outEvents);

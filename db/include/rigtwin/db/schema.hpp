@@ -9,7 +9,8 @@
 
 namespace rigtwin::db {
 
-/// The version this build writes: 1 experiments store, 2 sensor runs, 3 simulations.
+/// The version this build writes: 1 experiments store, 2 sensor runs, 3 simulations,
+/// 4 sensor-run recorder (pid, host, last commit).
 [[nodiscard]] int latest_schema_version() noexcept;
 /// PRAGMA user_version of `db` (0 for an empty file).
 [[nodiscard]] int schema_version(Connection& db);
@@ -21,7 +22,8 @@ void migrate(Connection& db, int target_version = -1);
 
 /// Opens `file` and migrates it to the latest version (read_only: only checks the version).
 [[nodiscard]] Connection open_database(const std::string& file,
-                                       OpenMode mode = OpenMode::read_write_create);
+                                       OpenMode mode = OpenMode::read_write_create,
+                                       int busy_timeout_ms = 5000);
 
 /// Current UTC time as ISO-8601 with milliseconds, e.g. "2026-12-14T05:08:14.123Z".
 [[nodiscard]] std::string utc_now_iso8601();

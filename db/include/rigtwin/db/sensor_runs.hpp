@@ -4,7 +4,8 @@
 // drifting float clock. Samples go in batched transactions under WAL: a batch is committed when it
 // holds `batch_rows` ticks or its oldest row is `max_batch_age_s` old, so `kill -9` loses at most
 // the last uncommitted batch (~0.25 s) and leaves the file consistent. A run left 'running' by a
-// killed process is marked 'aborted' by mark_stale_runs_aborted() on the next start.
+// killed process is marked 'aborted' by mark_stale_runs_aborted() on the next start; a run whose
+// recorder still lives (run_liveness.hpp) is not.
 //
 // Storage (see docs/schema.md for the measurement behind the choice): one row per (run, tick) in
 // `sensor_samples`, the channel values packed in a BLOB of little-endian IEEE-754 doubles.
@@ -17,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rigtwin/db/run_liveness.hpp"
 #include "rigtwin/db/sqlite.hpp"
 
 namespace rigtwin::db {
@@ -79,6 +81,8 @@ class SensorRunWriter {  // batched inserts in WAL; one transaction per batch
   Statement mInsertSample;
   Statement mInsertQuarantine;
   Statement mInsertEvent;
+  Statement mTouchRun;
+  RunLivenessLock mLiveness;  // held while this writer records (released by finish / destruction)
   // The pending batch, kept in memory and written in one transaction by flush().
   std::vector<std::int64_t> mTicks;
   std::vector<double> mValues;  // row-major mTicks.size() x mChannels
@@ -131,8 +135,12 @@ struct SensorRunSummary {
 [[nodiscard]] std::vector<SensorRunSummary> list_sensor_runs(Connection& db);
 [[nodiscard]] std::vector<SensorRunEvent> load_sensor_run_events(Connection& db, std::int64_t run_id);
 [[nodiscard]] std::vector<QuarantinedLine> load_quarantined_lines(Connection& db, std::int64_t run_id);
-/// Marks every run still 'running' as 'aborted' (runs left by a killed process); returns how many.
-/// Call at start-up before a new recording, when no other process is recording into the file.
+/// Marks every run still 'running' whose recorder is gone (killed, crashed, powered off) as
+/// 'aborted', with an 'aborted' event naming the recorder's pid, host and last commit; returns
+/// how many. Runs with a live recorder (run_liveness.hpp: a kernel lock, in this or any other
+/// process) are left alone, so two recorders on one file never abort each other's runs.
 int mark_stale_runs_aborted(Connection& db);
+/// Ids of the runs still 'running' whose recorder is alive (`live`) or gone (`!live`).
+[[nodiscard]] std::vector<std::int64_t> running_runs(Connection& db, bool live);
 
 }  // namespace rigtwin::db

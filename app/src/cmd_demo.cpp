@@ -205,19 +205,18 @@ struct DemoPlan {
 };
 
 // Steps 7-8: the twin of each experiment with a sensor run and a small sweep, all on one settled
-// bed, `jobs` DEM runs at a time (each single-threaded). Small on purpose (about 600 particles,
-// 4 cycles, softened modulus): the whole demo stays within a few minutes on two cores.
+// bed, `jobs` DEM runs at a time (each single-threaded). Small on purpose (about 800 particles,
+// 3 cycles, softened modulus): the whole demo stays within a few minutes on two cores.
 void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
                     const std::map<std::string, std::int64_t>& ids,
                     const std::map<std::int64_t, std::int64_t>& run_of_experiment, int jobs, std::ostringstream& text,
                     nlohmann::json& out) {
   TwinCliArgs size;
   size.particles = 600;
-  size.cycles = 4.0;
-  size.max_vibration_s = 0.35;
+  size.cycles = 3.0;
+  size.max_vibration_s = 0.15;
   const TwinOptions o = make_twin_options(size);
   const auto wall0 = std::chrono::steady_clock::now();
-  const TwinContext settle_ctx = make_twin_context(db_file.string(), 2);
   const TwinContext ctx = make_twin_context(db_file.string(), 1);
   db::Powder powder;
   db::Container container;
@@ -241,7 +240,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
     }
   });
   for (const double a_mm : {0.3, 0.525}) {
-    for (const double f : {10.0, 20.0, 30.0}) {
+    for (const double f : {15.0, 30.0}) {
       TwinRunRequest q;
       q.kind = db::SimulationKind::sweep;
       q.powder_id = powder.id;
@@ -251,7 +250,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
       requests.push_back(q);
     }
   }
-  const SettledBedHandle bed = ensure_settled_bed(settle_ctx, powder, container, bed_plan, o);
+  const SettledBedHandle bed = ensure_settled_bed(ctx, powder, container, bed_plan, o);
   std::vector<TwinRunOutcome> outcomes(requests.size());
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
@@ -308,7 +307,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
     j.erase("physics");
     out["twin"]["runs"].push_back(j);
   }
-  text << fmt::format("8. Sweep 'demo sweep': A = 0.3, 0.525 mm x f = 10, 20, 30 Hz on x and z (the report's lines)\n");
+  text << fmt::format("8. Sweep 'demo sweep': A = 0.3, 0.525 mm x f = 15, 30 Hz on x and z (the report's lines)\n");
 }
 
 void run_demo(const DemoArgs& a) {

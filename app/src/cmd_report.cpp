@@ -45,7 +45,9 @@ namespace {
 void run_report(const ReportArgs& a) {
   ReportSelection sel;
   if (!a.experiments.empty() && !a.series.empty()) throw InputError("--series", "give --experiments or --series, not both");
-  for (const double id : parse_number_list(a.experiments, "--experiments")) {
+  const std::vector<double> ids = a.experiments.empty() ? std::vector<double>{}
+                                                        : parse_number_list(a.experiments, "--experiments");
+  for (const double id : ids) {
     if (id < 1 || id != static_cast<double>(static_cast<std::int64_t>(id)))
       throw InputError("--experiments", fmt::format("expected experiment ids, got {}", id));
     sel.experiment_ids.push_back(static_cast<std::int64_t>(id));

@@ -74,6 +74,28 @@ void add_bed_results(const TwinBed& b, std::vector<db::SimulationResult>& out) {
 
 std::string rel(const fs::path& p, const fs::path& base) { return fs::relative(p, base).generic_string(); }
 
+// What every stored run carries: identity, scene, code, numerics, physics, size and outputs.
+db::SimulationRecord run_record(db::SimulationKind kind, const std::string& hash, const std::string& text,
+                                const TwinContext& ctx, const TwinOptions& o, const sim::RunReport& rep,
+                                const TwinBed& bed, const fs::path& out_dir) {
+  db::SimulationRecord r;
+  r.kind = kind;
+  r.content_hash = hash;
+  r.scene_text = text;
+  r.code_version = ctx.code_version;
+  r.seed = static_cast<std::int64_t>(o.seed);
+  r.threads = rep.threads;
+  r.dt_s = rep.dt_s;
+  r.wall_s = rep.wall_time_s;
+  r.physics_json = physics_json(rep, bed.notes, twin_limitations(bed)).dump();
+  r.particle_count = static_cast<std::int64_t>(rep.particles);
+  r.output_dir = rel(out_dir, ctx.base_dir);
+  add_measurement_results(rep.measurements, r.results);
+  add_run_results(rep, r.results);
+  add_bed_results(bed, r.results);
+  return r;
+}
+
 }  // namespace
 
 std::string rigtwin_code_version() { return std::string(RIGTWIN_VERSION) + "+g" + RIGTWIN_GIT_COMMIT; }
@@ -116,24 +138,10 @@ SettledBedHandle ensure_settled_bed(const TwinContext& ctx, const db::Powder& po
   const sim::SceneSpec spec = sim::parse_scene(text, "settle.toml", ctx.base_dir);
   const sim::RunReport rep = sim::run_scene(spec, sim::RunOptions{out, ctx.threads, {}});
   const fs::path ckpt = out / "settled.ckpt";
-  db::SimulationRecord r;
-  r.kind = db::SimulationKind::settle;
+  db::SimulationRecord r = run_record(db::SimulationKind::settle, hash, text, ctx, o, rep, bed, out);
   r.series_name = "bed " + bed.bed_key;  // settle runs: the shared bed's key (plan_shared_bed)
   r.powder_id = powder.id;
   r.container_id = container.id;
-  r.content_hash = hash;
-  r.scene_text = text;
-  r.code_version = ctx.code_version;
-  r.seed = static_cast<std::int64_t>(o.seed);
-  r.threads = rep.threads;
-  r.dt_s = rep.dt_s;
-  r.wall_s = rep.wall_time_s;
-  r.physics_json = physics_json(rep, bed.notes, twin_limitations(bed)).dump();
-  r.particle_count = static_cast<std::int64_t>(rep.particles);
-  r.output_dir = rel(out, ctx.base_dir);
-  add_measurement_results(rep.measurements, r.results);
-  add_run_results(rep, r.results);
-  add_bed_results(bed, r.results);
   r.results.push_back({"real_fill_height_m", bed.real_fill_height_m, "m"});
   r.results.push_back({"packing_before", bed.packing_before, ""});
   db::SettledBed b;
@@ -261,30 +269,17 @@ TwinRunOutcome run_twin(const TwinContext& ctx, const SettledBedHandle& bed, con
   };
   const sim::RunReport rep = sim::run_scene(spec, ro);
 
+  out.record = run_record(q.kind, hash, text, ctx, o, rep, bed.bed, dir);
   db::SimulationRecord& r = out.record;
-  r.kind = q.kind;
   r.experiment_id = q.experiment_id;
   r.powder_id = q.powder_id;
   r.container_id = q.container_id;
   r.series_name = q.series_name;
-  r.content_hash = hash;
-  r.scene_text = text;
-  r.code_version = ctx.code_version;
-  r.seed = static_cast<std::int64_t>(o.seed);
-  r.threads = rep.threads;
-  r.dt_s = rep.dt_s;
-  r.wall_s = rep.wall_time_s;
-  r.physics_json = physics_json(rep, bed.bed.notes, twin_limitations(bed.bed)).dump();
-  r.particle_count = static_cast<std::int64_t>(rep.particles);
-  r.output_dir = rel(dir, ctx.base_dir);
   double gamma = 0.0;
   for (const TwinAxis& a : q.axes) {
     r.motion.push_back({a.axis, a.amplitude_m, a.frequency_hz, a.phase_rad});
     gamma = std::max(gamma, model::vibration_intensity(a.amplitude_m, a.frequency_hz));  // Eq. 17
   }
-  add_measurement_results(rep.measurements, r.results);
-  add_run_results(rep, r.results);
-  add_bed_results(bed.bed, r.results);
   r.results.push_back({"vibration_intensity", gamma, ""});
   // Convergence: change of the Eq. 8 bulk density over the last two periods of the vibration.
   double f_min = q.axes.front().frequency_hz;

@@ -13,24 +13,6 @@
 namespace rigtwin::test {
 namespace {
 
-// Starts the binary without waiting (stdout/stderr to /dev/null); returns its pid.
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, 1);
-    ::dup2(null_fd, 2);
-    std::vector<std::string> copy = args;
-    std::string bin = RIGTWIN_BINARY;
-    std::vector<char*> argv{bin.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 TEST(CliSweep, KilledSweepResumesWithoutDuplicates) {
   TempDir dir;
   const std::string file = (dir.path / "lab.db").string();
@@ -39,7 +21,7 @@ TEST(CliSweep, KilledSweepResumesWithoutDuplicates) {
                                          "--amplitudes-mm", "0.2,0.4", "--frequencies-hz", "25,40", "--axes", "z",
                                          "--jobs", "2", "--particles", "150", "--cycles", "1", "--name", "grid"};
   const std::string count_sql = "SELECT count(*) FROM simulations WHERE kind = 'sweep' AND series_name = 'grid'";
-  const pid_t pid = spawn(args);
+  const pid_t pid = start_cli(args);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   std::int64_t stored = 0;
   while (std::chrono::steady_clock::now() < deadline) {

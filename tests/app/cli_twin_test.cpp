@@ -44,7 +44,8 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   EXPECT_LE(j["particles"].get<int>(), 300);
   ASSERT_EQ(j["motion"].size(), 2u);  // x and z of the top table
   EXPECT_NEAR(j["motion"][0]["amplitude_mm"].get<double>(), 0.3, 0.01);
-  EXPECT_NEAR(j["motion"][0]["frequency_hz"].get<double>(), 20.0, 0.05);
+  // The virtual rig's motor at a 20 Hz inverter: 2880 / 3000 x 20 = 19.2 Hz (Eq. 2, rated slip).
+  EXPECT_NEAR(j["motion"][0]["frequency_hz"].get<double>(), 19.2, 0.05);
   const double bulk = j["results"]["packing_density_bulk_eq8"].get<double>();
   EXPECT_GT(bulk, 0.45);
   EXPECT_LT(bulk, 0.70);

@@ -59,6 +59,25 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::filesy
   return r;
 }
 
+/// Starts `rigtwin args...` without waiting (stdout and stderr to /dev/null); returns its pid,
+/// for tests that kill a run half-way.
+inline pid_t start_cli(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_fd, 1);
+    ::dup2(null_fd, 2);
+    std::vector<std::string> copy = args;
+    std::string bin = RIGTWIN_BINARY;
+    std::vector<char*> argv{bin.data()};
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
 /// A fresh temporary directory removed at scope exit.
 struct TempDir {
   std::filesystem::path path;

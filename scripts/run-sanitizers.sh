@@ -6,7 +6,8 @@
 #         and their bounded queue (test_daq BatchQueue, the daq record CLI tests). The DEM core's
 #         OpenMP threads are not run under TSan: libgomp is not instrumented and reports false
 #         races; their determinism tests (tests/sim) check them instead.
-#   scripts/run-sanitizers.sh [asan|tsan|all]   (default all)
+#   asan-fast  the model, daq and db suites under asan only (what CI runs after the release suite)
+#   scripts/run-sanitizers.sh [asan|asan-fast|tsan|all]   (default all)
 # Exits non-zero on any sanitizer report (halt_on_error) or failed test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,6 +27,18 @@ run_asan() {
   echo "asan: tests $((SECONDS - t0)) s"
 }
 
+# The fast part CI runs: the model, daq and db suites (no DEM core, no instrumented rigtwin),
+# about a third of the objects of the full asan build; see docs/reliability.md for the timing.
+run_asan_fast() {
+  [ -f build-asan/build.ninja ] || cmake --preset asan >/dev/null
+  local t0=$SECONDS
+  cmake --build build-asan --target test_model test_daq test_db -j "$jobs"
+  echo "asan-fast: build $((SECONDS - t0)) s"
+  t0=$SECONDS
+  ctest --preset asan -L 'model|daq|db' "${CTEST_ARGS[@]}"
+  echo "asan-fast: tests $((SECONDS - t0)) s"
+}
+
 run_tsan() {
   [ -f build-tsan/build.ninja ] || cmake --preset tsan >/dev/null
   local t0=$SECONDS
@@ -40,7 +53,8 @@ run_tsan() {
 CTEST_ARGS=()
 case "$which" in
   asan) run_asan ;;
+  asan-fast) run_asan_fast ;;
   tsan) run_tsan ;;
   all) run_asan; run_tsan ;;
-  *) echo "usage: $0 [asan|tsan|all]" >&2; exit 2 ;;
+  *) echo "usage: $0 [asan|asan-fast|tsan|all]" >&2; exit 2 ;;
 esac

@@ -27,3 +27,9 @@ endif()
 # listening socket, SQL values only through bound parameters.
 add_test(NAME safety_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-safety.sh)
 set_tests_properties(safety_check PROPERTIES LABELS "unit;security" TIMEOUT 60)
+# The recorder's reader/writer threads in-process, without the DEM core (cheap under TSan).
+rigtwin_add_test(test_record SOURCES record_threads.cpp ${PROJECT_SOURCE_DIR}/app/src/daq_record.cpp
+  ${PROJECT_SOURCE_DIR}/app/src/db_cli.cpp DEPS rigtwin::daq rigtwin::db spdlog::spdlog nlohmann_json::nlohmann_json
+  SQLite::SQLite3 LABELS "unit;record;io")
+target_include_directories(test_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app/src)
+target_compile_definitions(test_record PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>")

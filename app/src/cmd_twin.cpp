@@ -24,7 +24,7 @@ void add_twin_size_options(CLI::App* cmd, TwinCliArgs& a) {
   cmd->add_option("--particles", a.particles, "about this many particles in the scaled bed (the container never "
                                               "drops below 20 particle radii)")
       ->capture_default_str()->check(CLI::Range(50, 200000));
-  cmd->add_option("--cycles", a.cycles, "vibration length in periods of the lowest frequency (+1 period of ramp)")
+  cmd->add_option("--cycles", a.cycles, "vibration length in periods of the lowest frequency (+1 period of ramp in, +1 out)")
       ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--max-vibration-s", a.max_vibration_s, "cap on the simulated vibration time (s)")
       ->capture_default_str()->check(CLI::Range(0.001, 100.0));
@@ -74,10 +74,8 @@ nlohmann::json simulation_json(const db::SimulationRecord& r, bool reused) {
                       {"frequency_hz", m.frequency_hz}, {"phase_rad", m.phase_rad}});
   j["motion"] = motion;
   nlohmann::json res = nlohmann::json::object();
-  for (const auto& v : r.results) {
-    const std::string key = v.unit.empty() || v.key.ends_with("_" + v.unit) ? v.key : v.key + "_" + v.unit;
-    res[key] = std::isfinite(v.value) ? nlohmann::json(v.value) : nlohmann::json(nullptr);
-  }
+  // Result keys carry their unit in the name already (bed_height_m, youngs_modulus_pa, ...).
+  for (const auto& v : r.results) res[v.key] = std::isfinite(v.value) ? nlohmann::json(v.value) : nlohmann::json(nullptr);
   j["results"] = res;
   if (!r.physics_json.empty()) {
     const auto p = nlohmann::json::parse(r.physics_json, nullptr, false);

@@ -227,6 +227,26 @@ std::string measure_toml(const TwinBed& b) {
 
 }  // namespace
 
+TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double ramp_s) {
+  // Eq. 15 under a C1 envelope e(t): (1 - cos(pi t / r)) / 2 over the first and the last ramp
+  // period r, 1 between. The container starts and ends at its rest position with zero velocity,
+  // so neither the start nor the return to rest (a wall jump of up to A otherwise) kicks the bed.
+  // 64 samples per period: the piecewise-linear velocity stays within 0.2 % of Eq. 16's.
+  TwinMotionSamples m;
+  const double step = 1.0 / (64.0 * a.frequency_hz);
+  const auto n = static_cast<std::size_t>(std::ceil(length_s / step));
+  for (std::size_t i = 0; i <= n; ++i) {
+    const double t = std::min(length_s, static_cast<double>(i) * step);
+    const double edge = std::min(t, length_s - t);
+    const double env = edge < ramp_s ? 0.5 * (1.0 - std::cos(cPi * edge / ramp_s)) : 1.0;
+    if (!m.times_s.empty() && !(t > m.times_s.back())) continue;  // times strictly increasing
+    m.times_s.push_back(t);
+    m.displacement_m.push_back(a.amplitude_m * env * std::sin(2.0 * cPi * a.frequency_hz * t + a.phase_rad));
+  }
+  m.displacement_m.back() = 0.0;
+  return m;
+}
+
 std::string settle_scene_toml(const TwinBed& b, const TwinOptions& o) {
   std::ostringstream t;
   t << common_toml(b, o, "settle " + b.powder_name + " in " + b.container_name + " (scaled)");
@@ -249,9 +269,9 @@ std::string vibrate_scene_toml(const TwinBed& b, const TwinOptions& o, const std
   double f_min = axes.front().frequency_hz;
   for (const TwinAxis& a : axes) f_min = std::min(f_min, a.frequency_hz);
   const double period = 1.0 / f_min;
-  // One period of C1 ramp (a measured phase would otherwise start with a velocity jump), then
-  // `cycles` periods, capped at max_vibration_s.
-  const double length_s = std::min(period * (o.cycles + 1.0), std::max(o.max_vibration_s, 2.0 * period));
+  // `cycles` periods plus one period of ramp in and one of ramp out, capped at max_vibration_s
+  // (never below the two ramps).
+  const double length_s = std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
   std::ostringstream t;
   std::string what = "vibrate " + b.powder_name + " in " + b.container_name + ":";
   for (const TwinAxis& a : axes) what += fmt::format(" {} {:.4g} mm {:.4g} Hz", a.axis, a.amplitude_m * 1e3, a.frequency_hz);
@@ -260,9 +280,9 @@ std::string vibrate_scene_toml(const TwinBed& b, const TwinOptions& o, const std
   t << "[[stages]]\nkind = \"vibrate\"\nmax_time_s = " << num(length_s) << "\ncheck_interval_s = " << num(period / 4.0)
     << "\n";
   for (const TwinAxis& a : axes) {
-    t << "[stages.motion." << a.axis << "]\nlaw = \"sine\"\namplitude_m = " << num(a.amplitude_m)
-      << "\nfrequency_hz = " << num(a.frequency_hz) << "\nphase_rad = " << num(a.phase_rad)
-      << "\nramp_s = " << num(period) << "\n";
+    const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
+    t << "[stages.motion." << a.axis << "]\nlaw = \"series\"\ntimes_s = " << list(m.times_s)
+      << "\ndisplacement_m = " << list(m.displacement_m) << "\n";
   }
   t << "\n[[stages]]\nkind = \"rest\"\nmax_time_s = " << num(o.rest_s) << "\ncheck_interval_s = " << num(o.rest_s / 2.0)
     << "\n\n";

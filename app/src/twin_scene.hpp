@@ -61,6 +61,15 @@ struct TwinAxis {
   double phase_rad = 0.0;
 };
 
+/// One axis of the vibration as the sampled displacement the scene drives the walls with.
+struct TwinMotionSamples {
+  std::vector<double> times_s;
+  std::vector<double> displacement_m;
+};
+/// S(t) = A e(t) sin(2 pi f t + phi) (Eq. 15) on [0, length_s], e a C1 envelope that ramps in
+/// over the first `ramp_s` and out over the last, so the motion starts and ends at rest.
+[[nodiscard]] TwinMotionSamples twin_motion_samples(const TwinAxis& axis, double length_s, double ramp_s);
+
 /// The model size distribution of a stored powder. Throws InputError("powder", ...) naming the
 /// powder and how to give it a PSD when it has none (a measured kind without a table).
 [[nodiscard]] model::SizeDistribution powder_distribution(const db::Powder& powder);
@@ -73,7 +82,8 @@ struct TwinAxis {
 /// The settle scene: random insertion, settle, checkpoint "settled.ckpt".
 [[nodiscard]] std::string settle_scene_toml(const TwinBed& bed, const TwinOptions& options);
 /// The vibration scene: the settled bed from `checkpoint_path` (relative to the scene's base
-/// folder), a vibrate stage with `axes`, a rest, measurements at A, B, C and Eq. 8.
+/// folder), a vibrate stage driving each axis with twin_motion_samples (one period of ramp in and
+/// out around `cycles` periods), a rest, measurements at A, B, C and Eq. 8.
 [[nodiscard]] std::string vibrate_scene_toml(const TwinBed& bed, const TwinOptions& options,
                                              const std::string& checkpoint_path, const std::vector<TwinAxis>& axes);
 

@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 4> cMigrations = {
+constexpr std::array<std::string_view, 5> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -192,6 +192,43 @@ CREATE INDEX simulation_series_by_name ON simulation_series(simulation_id, name,
 ALTER TABLE sensor_runs ADD COLUMN recorder_pid INTEGER;
 ALTER TABLE sensor_runs ADD COLUMN recorder_host TEXT;
 ALTER TABLE sensor_runs ADD COLUMN last_commit_at TEXT;
+)sql",
+    // 4 -> 5: what a twin run needs beyond v3 (issue 5): the content hash that makes runs
+    // reusable (scene text + code version + what the run is for), its kind and sweep name, the
+    // powder and container it models, the vibration per axis it was driven with, its output
+    // folder (VTK), and the settled beds (checkpoints) reused by every run of a powder+container.
+    R"sql(
+ALTER TABLE simulations ADD COLUMN content_hash TEXT;
+ALTER TABLE simulations ADD COLUMN kind TEXT NOT NULL DEFAULT 'twin'
+  CHECK (kind IN ('settle', 'twin', 'sweep'));
+ALTER TABLE simulations ADD COLUMN series_name TEXT NOT NULL DEFAULT '';
+ALTER TABLE simulations ADD COLUMN powder_id INTEGER REFERENCES powders(id) ON DELETE SET NULL;
+ALTER TABLE simulations ADD COLUMN container_id INTEGER REFERENCES containers(id) ON DELETE SET NULL;
+ALTER TABLE simulations ADD COLUMN particle_count INTEGER NOT NULL DEFAULT 0 CHECK (particle_count >= 0);
+ALTER TABLE simulations ADD COLUMN output_dir TEXT NOT NULL DEFAULT '';
+CREATE UNIQUE INDEX simulations_by_hash ON simulations(content_hash) WHERE content_hash IS NOT NULL;
+CREATE INDEX simulations_by_experiment ON simulations(experiment_id);
+CREATE INDEX simulations_by_series ON simulations(series_name, powder_id, container_id);
+CREATE TABLE simulation_motion (
+  simulation_id INTEGER NOT NULL REFERENCES simulations(id) ON DELETE CASCADE,
+  axis TEXT NOT NULL CHECK (axis IN ('x', 'y', 'z')),
+  amplitude_m REAL NOT NULL CHECK (amplitude_m >= 0),
+  frequency_hz REAL NOT NULL CHECK (frequency_hz > 0),
+  phase_rad REAL NOT NULL DEFAULT 0,
+  PRIMARY KEY (simulation_id, axis)
+);
+CREATE TABLE settled_beds (
+  id INTEGER PRIMARY KEY,
+  scene_hash TEXT NOT NULL UNIQUE,
+  powder_id INTEGER REFERENCES powders(id) ON DELETE CASCADE,
+  container_id INTEGER REFERENCES containers(id) ON DELETE CASCADE,
+  simulation_id INTEGER REFERENCES simulations(id) ON DELETE SET NULL,
+  checkpoint_path TEXT NOT NULL CHECK (length(checkpoint_path) > 0),
+  checkpoint_hash TEXT NOT NULL,
+  checkpoint_bytes INTEGER NOT NULL CHECK (checkpoint_bytes > 0),
+  particle_count INTEGER NOT NULL CHECK (particle_count > 0),
+  created_at TEXT NOT NULL
+);
 )sql",
 };
 

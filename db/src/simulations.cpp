@@ -321,14 +321,14 @@ void export_simulations_csv(Connection& db, std::ostream& out, const std::vector
   } else {
     for (const std::int64_t id : ids) sims.push_back(get_simulation(db, id, false));
   }
-  std::map<std::string, std::string> units;  // result key -> unit, sorted columns
+  std::map<std::string, std::string> units;  // result key -> unit; sorted columns
   for (const auto& s : sims)
     for (const auto& r : s.results) units.emplace(r.key, r.unit);
   out << "simulation_id,kind,series_name,experiment_id,powder_id,container_id,particle_count,threads,dt_s,wall_s,"
          "seed,code_version,content_hash,created_at";
   for (const char a : {'x', 'y', 'z'})
     out << ',' << a << "_amplitude_m," << a << "_frequency_hz," << a << "_phase_rad";
-  for (const auto& [key, unit] : units) out << ',' << key << (unit.empty() ? "" : "_" + unit);
+  for (const auto& [key, unit] : units) out << ',' << key;  // result keys name their unit (bed_height_m)
   out << '\n';
   auto opt = [](std::optional<std::int64_t> v) { return v ? std::to_string(*v) : std::string(); };
   for (const auto& s : sims) {

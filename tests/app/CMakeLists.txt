@@ -33,3 +33,6 @@ rigtwin_add_test(test_record SOURCES record_threads.cpp ${PROJECT_SOURCE_DIR}/ap
   SQLite::SQLite3 LABELS "unit;record;io")
 target_include_directories(test_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app/src)
 target_compile_definitions(test_record PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>")
+
+# The demo's real report in headless Chromium (own folder, so its labels stay its own).
+add_subdirectory(browser)

@@ -21,7 +21,7 @@ TEST(CliSweep, KilledSweepResumesWithoutDuplicates) {
                                          "--amplitudes-mm", "0.2,0.4", "--frequencies-hz", "25,40", "--axes", "z",
                                          "--jobs", "2", "--particles", "150", "--cycles", "1", "--name", "grid"};
   const std::string count_sql = "SELECT count(*) FROM simulations WHERE kind = 'sweep' AND series_name = 'grid'";
-  const pid_t pid = start_cli(args);
+  const pid_t pid = spawn_rigtwin(args);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   std::int64_t stored = 0;
   while (std::chrono::steady_clock::now() < deadline) {

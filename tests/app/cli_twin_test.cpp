@@ -149,6 +149,9 @@ TEST(CliTwin, BadInputNamesWhatIsMissingAndStoresNothing) {
   record_virtual_run(file, 4);
   expect_error("4", {"container 'c2'", "narrower than 20 mean particle radii"});
   expect_error("9", {"experiment 9 not found"});
+  const auto scene = run_cli({"twin", "run", "--db", file, "--experiment", "1", "--scene", "/nonexistent/base.toml"});
+  EXPECT_EQ(scene.exit_code, 2);
+  EXPECT_NE(scene.err.find("--scene"), std::string::npos) << scene.err;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,49 +25,18 @@ inline std::string slurp_fd(int fd) {
   return s;
 }
 
-/// Runs `rigtwin args...` in `cwd` (default: current directory).
-inline CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {}) {
-  char out_tpl[] = "/tmp/rigtwin-cli-out-XXXXXX";
-  char err_tpl[] = "/tmp/rigtwin-cli-err-XXXXXX";
-  const int out_fd = ::mkstemp(out_tpl);
-  const int err_fd = ::mkstemp(err_tpl);
-  CliResult r;
+/// Starts `rigtwin args...` without waiting (fork/exec, no shell). `in_child` runs in the child
+/// before exec (a working directory, resource limits, signal dispositions); stdout and stderr go
+/// to the given files, or /dev/null.
+inline pid_t spawn_rigtwin(const std::vector<std::string>& args, const std::function<void()>& in_child = {},
+                           const std::string& out_file = "/dev/null", const std::string& err_file = "/dev/null") {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::dup2(out_fd, 1);
-    ::dup2(err_fd, 2);
-    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126);
-    std::vector<char*> argv;
-    std::string bin = RIGTWIN_BINARY;
-    argv.push_back(bin.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  ::lseek(out_fd, 0, SEEK_SET);
-  ::lseek(err_fd, 0, SEEK_SET);
-  r.out = slurp_fd(out_fd);
-  r.err = slurp_fd(err_fd);
-  ::close(out_fd);
-  ::close(err_fd);
-  ::unlink(out_tpl);
-  ::unlink(err_tpl);
-  return r;
-}
-
-/// Starts `rigtwin args...` without waiting (stdout and stderr to /dev/null); returns its pid,
-/// for tests that kill a run half-way.
-inline pid_t start_cli(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(null_fd, 1);
-    ::dup2(null_fd, 2);
+    const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    if (in_child) in_child();
     std::vector<std::string> copy = args;
     std::string bin = RIGTWIN_BINARY;
     std::vector<char*> argv{bin.data()};
@@ -76,6 +46,32 @@ inline pid_t start_cli(const std::vector<std::string>& args) {
     ::_exit(127);
   }
   return pid;
+}
+
+/// Waits for `pid`; its exit status, or 128 + the signal that ended it.
+inline int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Runs `rigtwin args...` in `cwd` (default: current directory).
+inline CliResult run_cli(const std::vector<std::string>& args, const std::filesystem::path& cwd = {}) {
+  char out_tpl[] = "/tmp/rigtwin-cli-out-XXXXXX";
+  char err_tpl[] = "/tmp/rigtwin-cli-err-XXXXXX";
+  const int out_fd = ::mkstemp(out_tpl);
+  const int err_fd = ::mkstemp(err_tpl);
+  CliResult r;
+  const pid_t pid = spawn_rigtwin(
+      args, [&cwd] { if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) ::_exit(126); }, out_tpl, err_tpl);
+  r.exit_code = wait_exit(pid);
+  r.out = slurp_fd(out_fd);
+  r.err = slurp_fd(err_fd);
+  ::close(out_fd);
+  ::close(err_fd);
+  ::unlink(out_tpl);
+  ::unlink(err_tpl);
+  return r;
 }
 
 /// A fresh temporary directory removed at scope exit.

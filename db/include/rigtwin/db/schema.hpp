@@ -10,7 +10,8 @@
 namespace rigtwin::db {
 
 /// The version this build writes: 1 experiments store, 2 sensor runs, 3 simulations,
-/// 4 sensor-run recorder (pid, host, last commit).
+/// 4 sensor-run recorder (pid, host, last commit), 5 twin runs (content hash, kind, motion,
+/// settled beds).
 [[nodiscard]] int latest_schema_version() noexcept;
 /// PRAGMA user_version of `db` (0 for an empty file).
 [[nodiscard]] int schema_version(Connection& db);

@@ -32,7 +32,8 @@ struct SimulationAxisMotion {
   double phase_rad = 0.0;
 };
 
-/// A final result: `key` names the quantity, `unit` its unit ("" for fractions).
+/// A final result: `key` names the quantity and ends in its unit where it has one
+/// ("bed_height_m"); `unit` repeats the unit ("m"; "" for fractions).
 struct SimulationResult {
   std::string key;
   double value = 0.0;  ///< NaN is stored as NULL (not measurable, e.g. a slab above the bed)
@@ -117,7 +118,7 @@ struct SettledBed {
 std::int64_t put_settled_bed(Connection& db, const SettledBed& bed);
 
 /// CSV of the simulations (one row per run: id, kind, experiment, motion per axis, every result
-/// key as a column with its unit in the header); all if `ids` is empty.
+/// key as a column; keys name their unit, e.g. bed_height_m); all if `ids` is empty.
 void export_simulations_csv(Connection& db, std::ostream& out, const std::vector<std::int64_t>& ids = {});
 /// CSV of one simulation's time series: t_s and one column per series name (empty cell = none).
 void export_simulation_series_csv(Connection& db, std::int64_t id, std::ostream& out);

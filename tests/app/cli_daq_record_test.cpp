@@ -38,22 +38,7 @@ std::string integrity(const std::filesystem::path& file) {
 }
 
 /// Starts `rigtwin args...` without waiting; stdout/stderr to /dev/null.
-pid_t spawn_cli(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    std::vector<std::string> copy = args;
-    std::string bin = RIGTWIN_BINARY;
-    std::vector<char*> argv{bin.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
+pid_t spawn_cli(const std::vector<std::string>& args) { return spawn_rigtwin(args); }
 
 /// Waits until the file holds a run with at least `ticks` committed rows; the summary, if so.
 std::optional<db::SensorRunSummary> wait_for_ticks(const std::filesystem::path& file, std::uint64_t ticks,

@@ -194,6 +194,23 @@ TEST(Faults, ADatabaseLockedMidRunIsWaitedOutWithoutLosingASample) {
   EXPECT_NE(slurp_file(err).find("still waiting"), std::string::npos) << slurp_file(err);
 }
 
+/// After the device or peer is gone: the recorder keeps trying, says so on stderr (`warning`),
+/// records a reconnect event (`event_text`), and SIGTERM ends the run aborted holding exactly the
+/// `rows` sent.
+void expect_lost_then_stopped(pid_t rec, const std::filesystem::path& dbfile, const std::filesystem::path& err,
+                              const std::string& warning, std::uint64_t rows, const std::string& event_text) {
+  std::this_thread::sleep_for(500ms);
+  ::kill(rec, SIGTERM);
+  EXPECT_EQ(wait_exit(rec), 128 + SIGTERM);
+  const std::string log = slurp_file(err);
+  EXPECT_NE(log.find(warning), std::string::npos) << log;
+  const auto runs = runs_of(dbfile);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].tick_count, rows) << log;
+  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
+  EXPECT_TRUE(has_event(dbfile, runs[0].run_id, "reconnect", event_text));
+}
+
 /// /proc/<pid>/fd has an entry pointing at `path`.
 bool has_open(pid_t pid, const std::string& path) {
   std::error_code ec;
@@ -228,16 +245,7 @@ TEST(Faults, SerialDeviceUnpluggedMidRunKeepsEverySampleAndSaysSo) {
   ASSERT_TRUE(wait_for_rows(dbfile, 200));
   ::close(master);  // unplugged: the slave side reads EIO, the device node goes away
   std::filesystem::remove(device);
-  std::this_thread::sleep_for(600ms);
-  ::kill(rec, SIGTERM);
-  EXPECT_EQ(wait_exit(rec), 128 + SIGTERM);
-  const std::string log = slurp_file(err);
-  EXPECT_NE(log.find("connection lost"), std::string::npos) << log;
-  const auto runs = runs_of(dbfile);
-  ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].tick_count, 200u) << log;
-  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
-  EXPECT_TRUE(has_event(dbfile, runs[0].run_id, "reconnect", "device vanished"));
+  expect_lost_then_stopped(rec, dbfile, err, "connection lost", 200, "device vanished");
 }
 
 TEST(Faults, TcpPeerResetMidRunKeepsEverySampleAndSaysSo) {
@@ -268,16 +276,7 @@ TEST(Faults, TcpPeerResetMidRunKeepsEverySampleAndSaysSo) {
   linger lg{1, 0};  // close with RST, not FIN
   ::setsockopt(peer, SOL_SOCKET, SO_LINGER, &lg, sizeof lg);
   ::close(peer);
-  std::this_thread::sleep_for(500ms);
-  ::kill(rec, SIGTERM);
-  EXPECT_EQ(wait_exit(rec), 128 + SIGTERM);
-  const std::string log = slurp_file(err);
-  EXPECT_NE(log.find("connection lost (Connection reset by peer)"), std::string::npos) << log;
-  const auto runs = runs_of(dbfile);
-  ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].tick_count, 300u);
-  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
-  EXPECT_TRUE(has_event(dbfile, runs[0].run_id, "reconnect", "reset"));
+  expect_lost_then_stopped(rec, dbfile, err, "connection lost (Connection reset by peer)", 300, "reset");
 }
 
 TEST(Faults, ASensorFloodingFasterThanTheDatabaseIsHeldBackAndReportedNeverDropped) {

@@ -19,10 +19,7 @@ TEST(LoadLong, OneHourOfNineChannelsAt5kHzRecordsEverySample) {
   TempDir dir;
   const auto log = generate_log(dir.path / "hour.csv", 3600.0, 5000, 11, false);
   const auto dbfile = dir.path / "rig.db";
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto r = run_cli({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max", "--db",
-                          dbfile.string(), "--json", "--quiet"});
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [r, wall_s] = record_replay(log, dbfile);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["samples"], 18000000);

@@ -20,10 +20,7 @@ TEST(Load, SixtySecondsOfNineChannelsAt5kHzReplayedAtMaxSpeedKeepEverySample) {
   const auto log = generate_log(dir.path / "minute.csv", 60.0);
   ASSERT_EQ(log.rows(), 300000u);
   const auto dbfile = dir.path / "rig.db";
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto r = run_cli({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max", "--db",
-                          dbfile.string(), "--json", "--quiet"});
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [r, wall_s] = record_replay(log, dbfile);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = json::parse(r.out);
   EXPECT_EQ(j["samples"], 300000);

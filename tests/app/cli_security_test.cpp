@@ -129,20 +129,15 @@ TEST(Security, PathsFromUrisAndScenesAreTakenLiterallyNeverExpandedOrRun) {
   EXPECT_NE(r.err.find("~/definitely-not-here.csv"), std::string::npos) << r.err;
   // A scene's file references likewise: relative to the scene's folder, literally.
   const auto scene = dir.path / "scene.toml";
-  std::ofstream(scene) << "[[materials]]\nname = \"steel\"\ncatalogue = \"316L\"\n"
-                          "[container]\ndiameter_m = 0.01\nheight_m = 0.02\n"
-                          "[insertion]\nmethod = \"data_file\"\npath = \"$(touch PWNED)\"\n"
-                          "[[stages]]\nkind = \"rest\"\nmax_time_s = 0.001\n";
-  r = run_cli({"sim", "check", scene.string()}, dir.path);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find((dir.path / "$(touch PWNED)").string()), std::string::npos) << r.err;
-  std::ofstream(scene) << "[[materials]]\nname = \"steel\"\ncatalogue = \"316L\"\n"
-                          "[container]\ndiameter_m = 0.01\nheight_m = 0.02\n"
-                          "[insertion]\nmethod = \"checkpoint\"\npath = \"~/bed.ckpt\"\n"
-                          "[[stages]]\nkind = \"rest\"\nmax_time_s = 0.001\n";
-  r = run_cli({"sim", "check", scene.string()}, dir.path);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find((dir.path / "~/bed.ckpt").string()), std::string::npos) << r.err;
+  for (const auto& [method, path] : {std::pair{"data_file", "$(touch PWNED)"}, std::pair{"checkpoint", "~/bed.ckpt"}}) {
+    std::ofstream(scene) << "[[materials]]\nname = \"steel\"\ncatalogue = \"316L\"\n"
+                            "[container]\ndiameter_m = 0.01\nheight_m = 0.02\n"
+                            "[insertion]\nmethod = \"" << method << "\"\npath = \"" << path << "\"\n"
+                            "[[stages]]\nkind = \"rest\"\nmax_time_s = 0.001\n";
+    r = run_cli({"sim", "check", scene.string()}, dir.path);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find((dir.path / path).string()), std::string::npos) << r.err;
+  }
   EXPECT_FALSE(std::filesystem::exists(marker)) << "something ran a shell";
 }
 

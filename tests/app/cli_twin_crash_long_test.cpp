@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
@@ -34,13 +35,15 @@ void expect_only_whole_simulations(const std::string& file) {
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM pragma_foreign_key_check"), 0);
 }
 
-/// Kills `args` at `kills` random moments within its undisturbed duration `full_s`.
-int kill_repeatedly(const std::vector<std::string>& args, const std::string& file, double full_s, int kills,
-                    std::uint32_t seed) {
+/// Kills `args` at `kills` random moments in [lo, hi] s after its start, checking the file after
+/// each; `between` runs before each start (to note what is stored). Returns the kills that landed.
+int kill_repeatedly(const std::vector<std::string>& args, const std::string& file, double lo_s, double hi_s,
+                    int kills, std::uint32_t seed, const std::function<void()>& between = {}) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> at(0.05 * full_s, 0.95 * full_s);
+  std::uniform_real_distribution<double> at(lo_s, hi_s);
   int landed = 0;
   for (int i = 0; i < kills; ++i) {
+    if (between) between();
     const pid_t child = spawn_rigtwin(args);
     std::this_thread::sleep_for(std::chrono::duration<double>(at(rng)));
     ::kill(child, SIGKILL);
@@ -67,7 +70,7 @@ TEST(TwinCrashSafety, TwinRunKilledAtRandomMomentsStoresOneWholeTwin) {
     const auto probe_run = run_cli(with({"twin", "run", "--db", pf, "--experiment", "1"}, small_twin_flags()));
     ASSERT_EQ(probe_run.exit_code, 0) << probe_run.err;
     const double full_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    const int landed = kill_repeatedly(args, file, full_s, 10, 5);
+    const int landed = kill_repeatedly(args, file, 0.05 * full_s, 0.95 * full_s, 10, 5);
     EXPECT_GE(landed, 8);
     std::printf("[ figures  ] twin run: %d SIGKILLs within a %.1f s job\n", landed, full_s);
   }
@@ -101,19 +104,12 @@ TEST(TwinCrashSafety, SweepKilledAtRandomMomentsResumesWithoutRedoingOrDuplicati
   }
   // Each kill lands somewhere in a whole sweep's time; points finished before it stay stored, so
   // later attempts start further on (and may finish: then they just skip everything).
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> at(0.05 * full_s, 0.6 * full_s);
-  int landed = 0;
-  for (int i = 0; i < 10; ++i) {
-    const std::int64_t before = count_rows(file, count_sql);
-    const pid_t child = spawn_rigtwin(args);
-    std::this_thread::sleep_for(std::chrono::duration<double>(at(rng)));
-    ::kill(child, SIGKILL);
-    if (wait_exit(child) == 128 + SIGKILL) ++landed;
-    ASSERT_EQ(integrity_of(file), "ok") << "after kill " << i + 1;
-    expect_only_whole_simulations(file);
-    EXPECT_GE(count_rows(file, count_sql), before);  // nothing stored is ever lost
-  }
+  std::int64_t before = 0;
+  const int landed = kill_repeatedly(args, file, 0.05 * full_s, 0.6 * full_s, 10, 11, [&] {
+    const std::int64_t now = count_rows(file, count_sql);
+    EXPECT_GE(now, before);  // nothing stored is ever lost
+    before = now;
+  });
   const std::int64_t stored = count_rows(file, count_sql);
   auto json_args = args;
   json_args.push_back("--json");

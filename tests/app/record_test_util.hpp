@@ -71,33 +71,13 @@ inline GeneratedLog generate_log(const std::filesystem::path& file, double durat
   return log;
 }
 
-/// Starts `rigtwin args...` without waiting. `in_child` runs in the child before exec (resource
-/// limits, signal dispositions). stdout/stderr go to the given files, or /dev/null.
-inline pid_t spawn_rigtwin(const std::vector<std::string>& args, const std::function<void()>& in_child = {},
-                           const std::string& out_file = "/dev/null", const std::string& err_file = "/dev/null") {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    if (in_child) in_child();
-    std::vector<std::string> copy = args;
-    std::string bin = RIGTWIN_BINARY;
-    std::vector<char*> argv{bin.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-/// Waits for `pid`; exit status or 128 + signal.
-inline int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+/// `rigtwin daq record --source replay:FILE?speed=max --json --quiet` into `dbfile`; the result
+/// and the wall time it took.
+inline std::pair<CliResult, double> record_replay(const GeneratedLog& log, const std::filesystem::path& dbfile) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = run_cli({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max", "--db", dbfile.string(),
+                    "--json", "--quiet"});
+  return {std::move(r), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
 }
 
 inline std::string slurp_file(const std::filesystem::path& file) {

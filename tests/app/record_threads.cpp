@@ -27,12 +27,17 @@ std::uint64_t stored(const std::filesystem::path& file) {
   return n;
 }
 
-TEST(RecordThreads, APacedSourceIsRecordedWhole) {
-  TempDir dir;
+app::RecordOptions options(const TempDir& dir, const std::string& source) {
   app::RecordOptions o;
-  o.source = "virtual:?table=top&rate_hz=2000&duration_s=0.5&speed=1";
+  o.source = source;
   o.db = (dir.path / "rig.db").string();
   o.quiet = true;
+  return o;
+}
+
+TEST(RecordThreads, APacedSourceIsRecordedWhole) {
+  TempDir dir;
+  auto o = options(dir, "virtual:?table=top&rate_hz=2000&duration_s=0.5&speed=1");
   const auto r = app::record_run(o);
   EXPECT_EQ(r.status, "complete");
   EXPECT_EQ(r.samples, 1000u);
@@ -42,10 +47,7 @@ TEST(RecordThreads, APacedSourceIsRecordedWhole) {
 
 TEST(RecordThreads, AFloodThroughASmallQueueIsHeldBackAndKeptWhole) {
   TempDir dir;
-  app::RecordOptions o;
-  o.source = "virtual:?table=top&rate_hz=1000000&duration_s=0.2&speed=1";
-  o.db = (dir.path / "rig.db").string();
-  o.quiet = true;
+  auto o = options(dir, "virtual:?table=top&rate_hz=1000000&duration_s=0.2&speed=1");
   o.queue_bytes = 256 << 10;
   const auto r = app::record_run(o);
   EXPECT_EQ(r.samples, 200000u);
@@ -57,10 +59,7 @@ TEST(RecordThreads, AFloodThroughASmallQueueIsHeldBackAndKeptWhole) {
 
 TEST(RecordThreads, ASignalEndsTheRunAbortedWithEverythingReadStored) {
   TempDir dir;
-  app::RecordOptions o;
-  o.source = "virtual:?table=top&rate_hz=5000&duration_s=30&speed=1";
-  o.db = (dir.path / "rig.db").string();
-  o.quiet = true;
+  auto o = options(dir, "virtual:?table=top&rate_hz=5000&duration_s=30&speed=1");
   std::thread stopper([&] {
     // Once samples are committed the recorder's handler is installed: it catches the signal.
     for (int i = 0; i < 500; ++i) {
@@ -82,10 +81,7 @@ TEST(RecordThreads, ASignalEndsTheRunAbortedWithEverythingReadStored) {
 
 TEST(RecordThreads, AWriteFailureStopsReadingAndSaysHowMuchIsKept) {
   TempDir dir;
-  app::RecordOptions o;
-  o.source = "virtual:?rate_hz=20000&duration_s=60";
-  o.db = (dir.path / "rig.db").string();
-  o.quiet = true;
+  auto o = options(dir, "virtual:?rate_hz=20000&duration_s=60");
   { (void)db::open_database(o.db); }
   // This process's file-size limit is the full disk; SIGXFSZ ignored so write() fails (EFBIG).
   struct rlimit old {};

@@ -107,7 +107,10 @@ TEST(SerialSource, DeviceVanishesMidStreamAndIsReopened) {
   pty->write("time_s,top.x_mm,top.z_mm\n" + rows(0, 50) + "0.050000,0.12");  // the last line cut off
   Collected c;
   ASSERT_TRUE(read_until(src, c, [](const Collected& x) { return x.samples.rows() >= 50; }));
-  pty->close();  // the device vanishes
+  pty->close();  // the device vanishes, and its name with it: a dangling link, as when udev
+  // removes the node (pointing at the freed pty would let the source reopen another test's pty
+  // that got the same number — a race seen under load)
+  device.point_at((device.dir / "gone").string());
   ASSERT_TRUE(read_until(src, c, [](const Collected& x) { return x.count(EventKind::reconnect) >= 1; }));
   EXPECT_FALSE(src.connected());
   EXPECT_NE(c.events.back().detail.find("device vanished"), std::string::npos) << c.events.back().detail;

@@ -87,7 +87,14 @@ Measurements measure_bed(const Simulation& sim, const SceneSpec& s, double dmean
   if (s.measure.bulk_eq8) {
     BedHeightProbe probe{rc, floor, s.measure.probe_radius_m > 0.0 ? s.measure.probe_radius_m : dmean, 10, 0.0,
                          side.x, side.y};
-    if (probe.probe_radius_m < rc) m.bulk = bulk_density_eq8(a.span(), sim.particles().masses(), probe);
+    if (probe.probe_radius_m < rc) {
+      // A gauge point with no particle under it (a bed thrown up or holed) makes Eq. 8
+      // meaningless: the bulk density is then not measurable rather than an error of the run.
+      const std::vector<double> h = bed_heights(a.span(), probe);
+      if (std::all_of(h.begin(), h.end(), [](double x) { return x > 0.0; })) {
+        m.bulk = bulk_density_eq8(a.span(), sim.particles().masses(), probe);
+      }
+    }
   }
   // Coordination from the engine's live contacts (pairs only; walls excluded).
   const auto contacts = sim.contacts();

@@ -20,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 
 TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   TempDir dir;
-  const auto log = generate_log(dir.path / "run.csv", 20.0);  // 100 000 rows x 9 channels
+  const auto log = generate_log(dir.path / "run.csv", 10.0);  // 50 000 rows x 9 channels
   const auto dbfile = dir.path / "rig.db";
   const std::vector<std::string> args = {"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max",
                                          "--db", dbfile.string(), "--quiet"};

@@ -336,7 +336,8 @@ void run_demo(const DemoArgs& a) {
     auto conn = open_db_for_write(db_file.string());
     ids = enter_experiments(conn, readings, added);
   });
-  text << fmt::format("2. Database {}: rig 'yang2020', powder '{}', container '{}'\n", db_file.string(), cPowder,
+  text << fmt::format("2. Database {}: rig '{}' (the paper's, with the demo's eccentric calibration), powder '{}', "
+                      "container '{}'\n", db_file.string(), cDemoRig, cPowder,
                       cContainer);
   text << fmt::format("3. Experiments: {} demo readings, {} added now ({} already there)\n", readings.size(), added,
                       readings.size() - static_cast<std::size_t>(added));

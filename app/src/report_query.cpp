@@ -194,8 +194,12 @@ report::ReportData load_report_data(const std::string& db_file, const ReportSele
               report::DisplacementTrace t;
               t.label = fmt::format("{}, {} table (sensor run {})", label_of(e), db::to_string(e.table), f.measured->run_id);
               t.axis = axis;
-              t.t_s = f.measured->t_s;
-              t.y_m = m.y_m;
+              // The steady window the fit was made on (not the motor's ramp-up before it).
+              const auto& w = m.estimate.window;
+              const std::size_t end = std::min(w.end, f.measured->t_s.size());
+              const auto first = static_cast<std::ptrdiff_t>(std::min(w.begin, end));
+              t.t_s.assign(f.measured->t_s.begin() + first, f.measured->t_s.begin() + static_cast<std::ptrdiff_t>(end));
+              t.y_m.assign(m.y_m.begin() + first, m.y_m.begin() + static_cast<std::ptrdiff_t>(end));
               t.fit_amplitude_m = fit.amplitude_m;
               t.fit_frequency_hz = fit.frequency_hz;
               t.fit_phase_rad = fit.phase_rad;

@@ -276,8 +276,8 @@ TwinRunOutcome run_twin(const TwinContext& ctx, const SettledBedHandle& bed, con
   r.container_id = q.container_id;
   r.series_name = q.series_name;
   double gamma = 0.0;
+  r.motion = q.axes;
   for (const TwinAxis& a : q.axes) {
-    r.motion.push_back({a.axis, a.amplitude_m, a.frequency_hz, a.phase_rad});
     gamma = std::max(gamma, model::vibration_intensity(a.amplitude_m, a.frequency_hz));  // Eq. 17
   }
   r.results.push_back({"vibration_intensity", gamma, ""});

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/simulations.hpp"
 #include "rigtwin/sim/scene.hpp"
 
 namespace rigtwin::app {
@@ -53,13 +54,9 @@ struct TwinBed {
   std::string bed_key;                   ///< identifies the shared bed of powder + container (twin_run.hpp)
 };
 
-/// One axis of the twin's container motion (Eq. 15), from the measured vibration or a sweep.
-struct TwinAxis {
-  char axis = 'z';
-  double amplitude_m = 0.0;
-  double frequency_hz = 0.0;
-  double phase_rad = 0.0;
-};
+/// One axis of the twin's container motion (Eq. 15), from the measured vibration or a sweep: the
+/// same record the database stores per axis (simulation_motion).
+using TwinAxis = db::SimulationAxisMotion;
 
 /// One axis of the vibration as the sampled displacement the scene drives the walls with.
 struct TwinMotionSamples {

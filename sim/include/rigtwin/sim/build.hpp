@@ -82,7 +82,7 @@ struct RunOptions {
   int threads = 0;                 ///< > 0 overrides the scene
   /// Called after every stage check (before the stop criteria), on the calling thread. It may
   /// read the simulation (e.g. measure_bed) but not change it; an exception it throws ends the run.
-  std::function<void(const Simulation&, const StageCheck&)> on_check;
+  std::function<void(const Simulation&, const StageCheck&)> on_check{};
 };
 
 struct RunReport {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <random>
@@ -80,6 +81,7 @@ TEST(StressTimeStep, SweepFromTwentiethToOneAndAHalfRayleighTimes) {
       EXPECT_NEAR(z, reference_z, 0.03 * reference_z) << frac << " t_R: the settled bed is outside the envelope";
       ++finished;
     } catch (const InstabilityError& e) {
+      std::cout << frac << " t_R: " << e.what() << "\n";
       EXPECT_GE(frac, 0.3) << "unstable at " << frac << " t_R: " << e.what();
       EXPECT_NE(std::string(e.what()).find("suggested time step"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("at step"), std::string::npos) << e.what();
@@ -89,6 +91,8 @@ TEST(StressTimeStep, SweepFromTwentiethToOneAndAHalfRayleighTimes) {
     }
   }
   EXPECT_GE(finished, 3);  // 0.05, 0.1, 0.2 t_R at least
+  std::cout << "time-step sweep: " << finished << " runs within the envelope, " << stopped
+            << " stopped with InstabilityError\n";
   RecordProperty("finished", finished);
   RecordProperty("stopped_with_error", stopped);
 }

@@ -448,6 +448,13 @@ class PairKernel final : public KernelBase {
     }
     for (std::size_t i = 0; i < inN; ++i) mRevStart[i + 1] += mRevStart[i];
     const std::size_t nslots = mSlotStart[inN];
+    // The slot arrays follow the boundary layer: while a bed falls through its spatial order the
+    // layer is wide, once settled it is a particle layer or two, so do not keep a high-water mark.
+    if (mSlot.capacity() > 2 * nslots + 1024) {
+      std::vector<SlotResult>().swap(mSlot);
+      std::vector<std::uint8_t>().swap(mSlotActive);
+      std::vector<std::uint32_t>().swap(mRevSlot);
+    }
     mSlot.resize(nslots);
     mSlotActive.assign(nslots, 0);
     mRevSlot.resize(nslots);

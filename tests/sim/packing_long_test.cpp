@@ -13,6 +13,7 @@
 // most of that, so it is held to within 0.012 of the formula (label "long": ~2 min).
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <string>
 
 #include "rigtwin/sim/build.hpp"
@@ -77,6 +78,8 @@ TEST(PackingLong, FrictionlessSpheresSettleNearDesmondWeeksRcp) {
   const double gauss = settled_phi("[particles.psd]\nkind = \"gaussian\"\nmean_m = 300e-6\nstd_m = 75e-6\ncut_sigmas = 2\n");
   const double dw_mono = 0.634;
   const double dw_gauss = 0.634 + 0.0658 * delta;  // S = 0 for a Gaussian
+  std::cout << "frictionless settled beds: mono phi = " << mono << " (D&W " << dw_mono << "), Gaussian phi = " << gauss
+            << " (D&W " << dw_gauss << ")\n";
   EXPECT_NEAR(mono, dw_mono, 0.02) << "equal spheres";
   EXPECT_NEAR(gauss, dw_gauss, 0.02) << "Gaussian, delta = " << delta;
   EXPECT_NEAR(gauss - mono, dw_gauss - dw_mono, 0.012) << "polydispersity raises RCP (Desmond & Weeks)";

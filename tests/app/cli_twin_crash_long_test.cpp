@@ -86,10 +86,8 @@ TEST(TwinCrashSafety, SweepKilledAtRandomMomentsResumesWithoutRedoingOrDuplicati
   TempDir dir;
   const std::string file = (dir.path / "lab.db").string();
   make_twin_lab(file);
-  const std::vector<std::string> args = {"sweep", "--db", file, "--powder", "steel300", "--container", "c30",
-                                         "--amplitudes-mm", "0.2,0.4", "--frequencies-hz", "25,40", "--axes", "z",
-                                         "--jobs", "2", "--particles", "150", "--cycles", "1", "--name", "grid"};
-  const std::string count_sql = "SELECT count(*) FROM simulations WHERE kind = 'sweep' AND series_name = 'grid'";
+  const std::vector<std::string> args = small_grid_sweep_args(file);
+  const std::string& count_sql = cGridSweepCountSql;
   double full_s = 0;
   {
     TempDir probe;

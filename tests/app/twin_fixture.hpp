@@ -66,4 +66,16 @@ inline std::int64_t count_rows(const std::string& file, const std::string& sql) 
 /// Flags that keep a twin run to a few seconds.
 inline std::vector<std::string> small_twin_flags() { return {"--particles", "150", "--cycles", "1"}; }
 
+/// The 2 x 2 sweep "grid" of the twin lab (make_twin_lab) that the resume and kill tests run,
+/// and the query counting its stored points.
+inline std::vector<std::string> small_grid_sweep_args(const std::string& file) {
+  std::vector<std::string> args = {"sweep", "--db", file, "--powder", "steel300", "--container", "c30",
+                                   "--amplitudes-mm", "0.2,0.4", "--frequencies-hz", "25,40", "--axes", "z",
+                                   "--jobs", "2", "--name", "grid"};
+  const auto small = small_twin_flags();
+  args.insert(args.end(), small.begin(), small.end());
+  return args;
+}
+inline const std::string cGridSweepCountSql = "SELECT count(*) FROM simulations WHERE kind = 'sweep' AND series_name = 'grid'";
+
 }  // namespace rigtwin::test

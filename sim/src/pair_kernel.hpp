@@ -26,6 +26,7 @@
 
 #include "cell_grid.hpp"
 #include "kernel.hpp"
+#include "pair_batch.hpp"
 #include "rigtwin/sim/contact/composed.hpp"
 
 namespace rigtwin::sim::detail {
@@ -155,25 +156,10 @@ class PairKernel final : public KernelBase {
         }
         return false;
       }
-      const double rinv = 1.0 / std::sqrt(r2);
-      const Vec3 nrm = rinv * d;
+      const PairSide si{ri, invm[i], invi[i], mass[i], omg[i]};
+      const PairSide sj{rj, invm[j], invi[j], mass[j], omg[j]};
       contact::PairGeometry g;
-      g.overlap_m = rs - r2 * rinv;
-      const Vec3 vr = vel[i] - vel[j] + cross(ri * omg[i] + rj * omg[j], nrm);
-      const double vn = dot(vr, nrm);
-      g.overlap_rate_m_s = vn;
-      g.n = nrm;
-      g.vt_m_s = vr - vn * nrm;
-      g.w_rel_rad_s = omg[i] - omg[j];
-      g.r_eff_m = ri * rj / rs;
-      g.m_eff_kg = 1.0 / (invm[i] + invm[j]);
-      g.inv_inertia_i = invi[i];
-      g.inv_inertia_j = invi[j];
-      g.mass_i = mass[i];
-      g.mass_j = mass[j];
-      g.radius_i = ri;
-      g.radius_j = rj;
-      g.dt_s = inDt;
+      pair_geometry(g, d, vel[i] - vel[j], si, sj, inDt);
       out = Law::evaluate(prm, g, s);
       if (out.active) {
         const double rmin = std::min(ri, rj);
@@ -243,8 +229,8 @@ class PairKernel final : public KernelBase {
         }
       }
     };
-    auto phase_b = [&](std::size_t b, std::size_t& ioContacts, std::size_t& ioWallContacts, double& ioRatio) {
-      const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
+    // m g + the earlier blocks' slots (ascending i) for every particle of [lo, hi).
+    auto init_block = [&](std::size_t lo, std::size_t hi) {
       for (std::size_t i = lo; i < hi; ++i) {
         Vec3 fi = mass[i] * inGravity, ti{};
         for (std::uint32_t r = mRevStart[i]; r < mRevStart[i + 1]; ++r) {
@@ -256,6 +242,29 @@ class PairKernel final : public KernelBase {
         force[i] = fi;
         torque[i] = ti;
       }
+    };
+    // i's slots to later blocks: they have the largest j, so they come after its own pairs.
+    auto add_own_slots = [&](std::size_t i, Vec3& ioF, Vec3& ioT) __attribute__((always_inline)) {
+      for (std::uint32_t slot = mSlotStart[i]; slot < mSlotStart[i + 1]; ++slot) {
+        if (!mSlotActive[slot]) continue;
+        ioF += mSlot[slot].f;
+        ioT += mSlot[slot].ti;
+      }
+    };
+    auto walls_of_block = [&](std::size_t lo, std::size_t hi, std::size_t& ioWallContacts, double& ioRatio) {
+      for (std::size_t w = 0; w < inWalls.size() && w < mWalls.size(); ++w) {
+        WallList& list = mWalls[w];
+        const auto first = std::lower_bound(list.particles.begin(), list.particles.end(), static_cast<std::uint32_t>(lo));
+        const auto last = std::lower_bound(first, list.particles.end(), static_cast<std::uint32_t>(hi));
+        for (auto it = first; it != last; ++it) {
+          const auto e = static_cast<std::size_t>(it - list.particles.begin());
+          if (wall_contact(inWalls[w], list, e, ioRatio)) ++ioWallContacts;
+        }
+      }
+    };
+    auto phase_b = [&](std::size_t b, std::size_t& ioContacts, std::size_t& ioWallContacts, double& ioRatio) {
+      const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
+      init_block(lo, hi);
       State dummy{};
       for (std::size_t i = lo; i < hi; ++i) {
         Vec3 fi = force[i], ti = torque[i];
@@ -270,28 +279,104 @@ class PairKernel final : public KernelBase {
           force[j] -= res.force_i;
           torque[j] += res.torque_j;
         }
-        for (std::uint32_t slot = mSlotStart[i]; slot < mSlotStart[i + 1]; ++slot) {
-          if (!mSlotActive[slot]) continue;
-          fi += mSlot[slot].f;
-          ti += mSlot[slot].ti;
-        }
+        add_own_slots(i, fi, ti);
         force[i] = fi;
         torque[i] = ti;
       }
-      for (std::size_t w = 0; w < inWalls.size() && w < mWalls.size(); ++w) {
-        WallList& list = mWalls[w];
-        const auto first = std::lower_bound(list.particles.begin(), list.particles.end(), static_cast<std::uint32_t>(lo));
-        const auto last = std::lower_bound(first, list.particles.end(), static_cast<std::uint32_t>(hi));
-        for (auto it = first; it != last; ++it) {
-          const auto e = static_cast<std::size_t>(it - list.particles.begin());
-          if (wall_contact(inWalls[w], list, e, ioRatio)) {
-            ++ioWallContacts;
+      walls_of_block(lo, hi, ioWallContacts, ioRatio);
+    };
+
+    // The same two phases through PairBatch (pair_batch.hpp) for laws without adhesion: pass 1
+    // collects the touching entries of a run of particles, pass 2 evaluates them lane-parallel,
+    // pass 3 below scatters them in exactly the scalar loop's order.
+    PairInputs in{pos, vel, omg, rad, invm, invi, mass, type, mTypes};
+    const std::span<State> states(mState);
+    const std::span<const Params> params(mPairParams);
+    if constexpr (!cHasAdhesion) {
+      if (mBatches.size() < nblocks) mBatches.resize(nblocks);
+    }
+    // (Generic lambdas: instantiated only where called, i.e. only for laws without adhesion.)
+    auto phase_a_batched = [&](auto& ioBatches, std::size_t b, std::size_t& ioContacts, double& ioRatio) {
+      auto& batch = ioBatches[b];
+      const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
+      std::fill(mSlotActive.begin() + mSlotStart[lo], mSlotActive.begin() + mSlotStart[hi], std::uint8_t{0});
+      for (std::size_t i = lo; i < hi;) {
+        batch.clear();
+        for (; i < hi && batch.size() < PairBatch<Law>::cFlush; ++i) {
+          if (mSlotStart[i + 1] == mSlotStart[i]) continue;
+          batch.collect(static_cast<std::uint32_t>(i), split_of(i), mOffsets[i + 1], mNbr, in, states);
+        }
+        batch.evaluate(in, params, states, inDt);
+        for (std::size_t c = 0; c < batch.size(); ++c) {
+          const std::uint32_t p = batch.i(c), k = batch.k(c);
+          if (!batch.touching(c)) {
+            if constexpr (cHasState) mState[k] = State{};
+            continue;
           }
+          if constexpr (cHasState) mState[k] = batch.state(c);
+          const std::uint32_t slot = mSlotStart[p] + (k - split_of(p));
+          mSlotActive[slot] = 1;
+          mSlot[slot] = {batch.force_i(c), batch.torque_i(c), batch.torque_j(c)};
+          ++ioContacts;
+          const double rmin = batch.min_radius_m(c);
+          if (batch.overlap_m(c) > ioRatio * rmin) ioRatio = batch.overlap_m(c) / rmin;
         }
       }
     };
+    auto phase_b_batched = [&](auto& ioBatches, std::size_t b, std::size_t& ioContacts, std::size_t& ioWallContacts,
+                               double& ioRatio) {
+      auto& batch = ioBatches[b];
+      const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
+      init_block(lo, hi);
+      for (std::size_t i = lo; i < hi;) {
+        batch.clear();
+        const std::size_t first = i;
+        for (; i < hi && batch.size() < PairBatch<Law>::cFlush; ++i) {
+          batch.collect(static_cast<std::uint32_t>(i), mOffsets[i], split_of(i), mNbr, in, states);
+        }
+        batch.evaluate(in, params, states, inDt);
+        std::size_t c = 0;
+        for (std::size_t p = first; p < i; ++p) {
+          Vec3 fi = force[p], ti = torque[p];
+          for (; c < batch.size() && batch.i(c) == p; ++c) {
+            const std::uint32_t k = batch.k(c), j = batch.j(c);
+            if (!batch.touching(c)) {
+              if constexpr (cHasState) mState[k] = State{};
+              continue;
+            }
+            if constexpr (cHasState) mState[k] = batch.state(c);
+            ++ioContacts;
+            const Vec3 f = batch.force_i(c);
+            fi += f;
+            ti += batch.torque_i(c);
+            force[j] -= f;
+            torque[j] += batch.torque_j(c);
+            const double rmin = batch.min_radius_m(c);
+            if (batch.overlap_m(c) > ioRatio * rmin) ioRatio = batch.overlap_m(c) / rmin;
+          }
+          add_own_slots(p, fi, ti);
+          force[p] = fi;
+          torque[p] = ti;
+        }
+      }
+      walls_of_block(lo, hi, ioWallContacts, ioRatio);
+    };
 
-    if (nblocks <= 1 || inThreads <= 1) {
+    if constexpr (!cHasAdhesion) {
+      if (nblocks <= 1 || inThreads <= 1) {
+        for (std::size_t b = 0; b < nblocks; ++b) phase_a_batched(mBatches, b, contacts, max_ratio);
+        for (std::size_t b = 0; b < nblocks; ++b) phase_b_batched(mBatches, b, contacts, wall_contacts, max_ratio);
+      } else {
+#pragma omp parallel num_threads(inThreads) reduction(max : max_ratio) reduction(+ : contacts, wall_contacts)
+        {
+          const auto t = static_cast<std::size_t>(omp_get_thread_num());
+          const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+          for (std::size_t b = t; b < nblocks; b += nt) phase_a_batched(mBatches, b, contacts, max_ratio);
+#pragma omp barrier
+          for (std::size_t b = t; b < nblocks; b += nt) phase_b_batched(mBatches, b, contacts, wall_contacts, max_ratio);
+        }
+      }
+    } else if (nblocks <= 1 || inThreads <= 1) {
       for (std::size_t b = 0; b < nblocks; ++b) phase_a(b, contacts, max_ratio);
       for (std::size_t b = 0; b < nblocks; ++b) phase_b(b, contacts, wall_contacts, max_ratio);
     } else {
@@ -405,6 +490,7 @@ class PairKernel final : public KernelBase {
     if constexpr (cHasState) b += mState.capacity() * sizeof(State);
     b += mSlot.capacity() * sizeof(SlotResult) + mSlotActive.capacity() + mBlockBegin.capacity() * sizeof(std::size_t);
     for (const auto& w : mWalls) b += w.particles.capacity() * sizeof(std::uint32_t) + w.states.capacity() * sizeof(State);
+    for (const auto& batch : mBatches) b += batch.memory_bytes();
     return b + mGrid.memory_bytes();
   }
 
@@ -555,6 +641,7 @@ class PairKernel final : public KernelBase {
   std::vector<SlotResult> mSlot;
   std::vector<std::uint8_t> mSlotActive;
   std::vector<WallList> mWalls;
+  std::vector<PairBatch<Law>> mBatches;  // one per block (pair_batch.hpp); unused with adhesion
   std::vector<Pending> mPending;
   std::vector<std::vector<std::pair<std::uint32_t, State>>> mWallPending;
   bool mRestored = false;

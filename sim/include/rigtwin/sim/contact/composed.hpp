@@ -89,9 +89,25 @@ struct ComposedLaw {
       }
       return {};
     }
+    return touching(inP, inG, ioS, adh);
+  }
+
+  /// The pair when it overlaps (inG.overlap_m > 0), for laws without adhesion: no test and no
+  /// branch, so the batched pair loop (pair_batch.hpp) can run it lane-parallel. The caller
+  /// handles a pair that turned out not to overlap (it resets the state and drops the result).
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static Result evaluate_touching(const Params& inP, const PairGeometry& inG, State& ioS) noexcept
+    requires(!cHasAdhesion)
+  {
+    return touching(inP, inG, ioS, AdhesionForce{});
+  }
+
+ private:
+  [[nodiscard]] RIGTWIN_FORCE_INLINE static Result touching(const Params& inP, const PairGeometry& inG, State& ioS,
+                                                            const AdhesionForce& inAdh) noexcept {
+    NoState dummy;
     const NormalForce fn = N::evaluate(inP.normal, inG);
-    const double fnormal = fn.total_n + adh.normal_n;
-    const double load = std::abs(fnormal + adh.friction_offset_n);
+    const double fnormal = fn.total_n + inAdh.normal_n;
+    const double load = std::abs(fnormal + inAdh.friction_offset_n);
     const Vec3 ft = T::evaluate(inP.tangential, inG, fn, load, state_of<typename T::State>(ioS.tangential, dummy));
     const Vec3 mr = R::evaluate(inP.rolling, inG, fn, state_of<typename R::State>(ioS.rolling, dummy));
     const Vec3 nxft = cross(inG.n, ft);

@@ -35,15 +35,21 @@ struct PairGeometry {
 /// The normal law's answer. `elastic` is the conservative part (used by CDT rolling), `total`
 /// includes damping (and the clamp, where the law clamps), `contact_radius` is a = sqrt(R* xi)
 /// for Hertz laws (the tangential Mindlin stiffness needs it), `secant_stiffness` = elastic / xi.
-/// `root_a_meff` = sqrt(a m*) where the normal law already computed it (the restitution Hertz law
-/// does, for its damping), so the Mindlin damping sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*) reuses it
-/// instead of taking another square root; negative where the law did not.
+/// `root_a_meff` = sqrt(a m*), which every normal law returns (the restitution Hertz law has it
+/// from its damping anyway), so the Mindlin damping sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*) needs no
+/// choice between two formulas (a per-lane branch in the batched loop, pair_batch.hpp). Where no
+/// law reads it the optimiser drops it.
+///
+/// Laws are written branch-free (selects, `c ? a : b` on values, never an early return) so that
+/// the batched pair loop can evaluate 8 contacts per AVX-512 instruction; a select computes both
+/// sides, so a side that may divide by zero or take sqrt of a negative is fine as long as the
+/// select discards it.
 struct NormalForce {
   double elastic_n = 0.0;
   double total_n = 0.0;
   double contact_radius_m = 0.0;
   double secant_stiffness_n_m = 0.0;
-  double root_a_meff = -1.0;
+  double root_a_meff = 0.0;
 };
 
 /// The adhesion law's answer: extra normal force (positive repulsive, so attraction < 0), the

@@ -28,7 +28,8 @@ struct HertzBrilliantov {
     const double kn = inP.elastic_coef * a;                    // E sqrt(xi)
     const double elastic = kn * inG.overlap_m;                 // E xi^{3/2}
     const double total = std::max(0.0, elastic + 1.5 * inP.an_s * kn * inG.overlap_rate_m_s);
-    return {elastic, total, a, kn};
+    // sqrt(a m*) for the Mindlin damping; removed by the optimiser when no law reads it.
+    return {elastic, total, a, kn, std::sqrt(a * inG.m_eff_kg)};
   }
 };
 

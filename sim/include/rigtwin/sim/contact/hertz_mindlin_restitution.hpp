@@ -7,6 +7,7 @@
 // PairMaterial::clamp_normal turns the clamp on.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "rigtwin/sim/contact/geometry.hpp"
@@ -25,13 +26,15 @@ struct HertzMindlinRestitution {
   struct Params {
     double elastic_coef = 0.0;  ///< (4/3) Y*
     double damp_coef = 0.0;     ///< 2 sqrt(5/6) |beta| sqrt(2 Y*)
-    bool clamp = false;
+    /// max(F_n, floor): 0 with the clamp, -inf without. A number, not a bool, so the batched
+    /// loop (pair_batch.hpp) keeps every lane in doubles.
+    double floor_n = -std::numeric_limits<double>::infinity();
   };
   using State = NoState;
   static Params make_params(const PairMaterial& inM) noexcept {
     const double beta = std::abs(restitution_beta(inM.restitution));
     return {4.0 / 3.0 * inM.y_star_pa, 2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * inM.y_star_pa),
-            inM.clamp_normal};
+            inM.clamp_normal ? 0.0 : -std::numeric_limits<double>::infinity()};
   }
   [[nodiscard]] RIGTWIN_FORCE_INLINE static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
     const double a = std::sqrt(inG.r_eff_m * inG.overlap_m);
@@ -40,8 +43,7 @@ struct HertzMindlinRestitution {
     // gamma_n = 2 sqrt(5/6)|beta| sqrt(2 Y* a m*)
     const double root_am = std::sqrt(a * inG.m_eff_kg);
     const double gamma = inP.damp_coef * root_am;
-    double total = elastic + gamma * inG.overlap_rate_m_s;
-    if (inP.clamp) total = std::max(total, 0.0);
+    const double total = std::max(elastic + gamma * inG.overlap_rate_m_s, inP.floor_n);
     return {elastic, total, a, kn, root_am};
   }
 };

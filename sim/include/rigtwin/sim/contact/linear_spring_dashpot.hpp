@@ -26,7 +26,9 @@ struct LinearSpringDashpot {
   [[nodiscard]] RIGTWIN_FORCE_INLINE static NormalForce evaluate(const Params& inP, const PairGeometry& inG) noexcept {
     const double elastic = inP.kn_n_m * inG.overlap_m;
     const double c = inP.damp_coef * std::sqrt(inG.m_eff_kg);
-    return {elastic, elastic + c * inG.overlap_rate_m_s, std::sqrt(inG.r_eff_m * inG.overlap_m), inP.kn_n_m};
+    const double a = std::sqrt(inG.r_eff_m * inG.overlap_m);
+    // sqrt(a m*) for the Mindlin damping; removed by the optimiser when no law reads it.
+    return {elastic, elastic + c * inG.overlap_rate_m_s, a, inP.kn_n_m, std::sqrt(a * inG.m_eff_kg)};
   }
 };
 

@@ -43,25 +43,26 @@ struct MindlinTangential {
     Vec3 s = ioS.spring_m;
     s -= dot(s, inG.n) * inG.n;
     s += inG.dt_s * inG.vt_m_s;
-    // sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*): one square root fewer where the normal law has sqrt(a m*).
-    const double root_kt_m =
-        inFn.root_a_meff >= 0.0 ? inP.root_kt_coef * inFn.root_a_meff : std::sqrt(kt * inG.m_eff_kg);
+    // sqrt(k_t m*) = sqrt(8 G*) sqrt(a m*): one square root fewer (every normal law gives sqrt(a m*)).
+    const double root_kt_m = inP.root_kt_coef * inFn.root_a_meff;
     const double gamma = inP.damp_sqrt * root_kt_m + inP.damp_lin_s * kt;
     Vec3 ft = -kt * s - gamma * inG.vt_m_s;
     const double ft2 = norm2(ft);
     const double fmax = inP.mu * inLoad;
-    if (ft2 > fmax * fmax) {
-      if (kt > 0.0) {
-        ft *= fmax / std::sqrt(ft2);
-        // The spring alone carries the Coulomb force while sliding (Luding 2008, Granular Matter
-        // 10:235): storing spring = limit + damping instead (LAMMPS) leaves a spring pointing
-        // the wrong way after fast sliding, which drives the contact once the slip slows.
-        s = (-1.0 / kt) * ft;
-      } else {
-        ft = {};
-        s = {};
-      }
-    }
+    // Sliding: scale the force onto the Coulomb limit. The spring alone carries the Coulomb force
+    // while sliding (Luding 2008, Granular Matter 10:235): storing spring = limit + damping
+    // instead (LAMMPS) leaves a spring pointing the wrong way after fast sliding, which drives the
+    // contact once the slip slows. Selects, not branches (geometry.hpp): x * 1.0 == x, so a
+    // sticking contact keeps its force bit for bit.
+    const bool slide = ft2 > fmax * fmax;
+    const bool stiff = kt > 0.0;
+    const double scale = slide ? (stiff ? fmax / std::sqrt(ft2) : 0.0) : 1.0;
+    ft *= scale;
+    const double to_spring = stiff ? -1.0 / kt : 0.0;
+    const Vec3 s_slide = to_spring * ft;
+    s.x = slide ? s_slide.x : s.x;
+    s.y = slide ? s_slide.y : s.y;
+    s.z = slide ? s_slide.z : s.z;
     ioS.spring_m = s;
     return ft;
   }

@@ -24,12 +24,13 @@ struct RollingCdt {
     Vec3 w = inG.w_rel_rad_s;
     w -= dot(w, inG.n) * inG.n;
     const double w2 = norm2(w);
-    if (!(w2 > 0.0)) return {};
-    const double inv_w = 1.0 / std::sqrt(w2);
+    // Selects, not branches (geometry.hpp): w = 0 gives factor 0 and no torque.
+    const bool rolling = w2 > 0.0;
+    const double inv_w = rolling ? 1.0 / std::sqrt(w2) : 0.0;
     // Change of |w_rel| per unit torque over one step.
     const double reverse = inG.dt_s * (inG.inv_inertia_i + inG.inv_inertia_j);
     const double torque = inP.mu_r * std::max(inFn.elastic_n, 0.0) * inG.r_eff_m;
-    // factor = min(torque, |w| / reverse) / |w|, with the division only when the limit binds.
+    // factor = min(torque, |w| / reverse) / |w|.
     const double factor = torque * reverse * inv_w < 1.0 ? torque * inv_w : 1.0 / reverse;
     return (-factor) * w;
   }

@@ -36,17 +36,18 @@ struct RollingEpsd {
     mk -= (kr * inG.dt_s) * w;
     const double mmax = inP.mu_r * inG.r_eff_m * std::max(inFn.elastic_n, 0.0);
     const double m2 = norm2(mk);
-    Vec3 out = mk;
-    if (m2 > mmax * mmax) {
-      mk *= (m2 > 0.0 ? mmax / std::sqrt(m2) : 0.0);
-      out = mk;
-    } else {
-      const double ii = 1.0 / inG.inv_inertia_i + inG.mass_i * inG.radius_i * inG.radius_i;
-      const double ij = inG.inv_inertia_j > 0.0 ? 1.0 / inG.inv_inertia_j + inG.mass_j * inG.radius_j * inG.radius_j : 0.0;
-      const double ir = ij > 0.0 ? 1.0 / (1.0 / ii + 1.0 / ij) : ii;
-      const double cr = 2.0 * inP.eta_r * std::sqrt(ir * kr);
-      out -= cr * w;
-    }
+    // Selects, not branches (geometry.hpp): both sides are computed, one is kept.
+    const bool slip = m2 > mmax * mmax;
+    const double scale = m2 > 0.0 ? mmax / std::sqrt(m2) : 0.0;
+    const double ii = 1.0 / inG.inv_inertia_i + inG.mass_i * inG.radius_i * inG.radius_i;
+    const bool j_rotates = inG.inv_inertia_j > 0.0;  // false for a wall
+    const double ij = j_rotates ? 1.0 / inG.inv_inertia_j + inG.mass_j * inG.radius_j * inG.radius_j : 0.0;
+    const double ir = j_rotates ? 1.0 / (1.0 / ii + 1.0 / ij) : ii;
+    const double cr = 2.0 * inP.eta_r * std::sqrt(ir * kr);
+    const Vec3 limited = scale * mk;
+    const Vec3 viscous = mk - cr * w;
+    const Vec3 out{slip ? limited.x : viscous.x, slip ? limited.y : viscous.y, slip ? limited.z : viscous.z};
+    mk = Vec3{slip ? limited.x : mk.x, slip ? limited.y : mk.y, slip ? limited.z : mk.z};
     ioS.torque_n_m = mk;
     return out;
   }

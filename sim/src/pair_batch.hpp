@@ -1,0 +1,270 @@
+#pragma once
+// PairBatch<Law>: the pair contacts of a run of consecutive particles, evaluated lane-parallel.
+//
+// Why. In a settled bed about a third of the Verlet-list entries touch (the rest lie in the
+// skin), so a scalar loop mispredicts its "in contact?" branch on every other entry, and each
+// contact is a chain of square roots and divisions the core cannot overlap across that branch.
+// Here the work is split in three passes (the same split as LAMMPS KOKKOS' / HOOMD's neighbour
+// compaction):
+//   1. collect: walk the lists, keep the entries whose spheres overlap, branch-free (the index is
+//      always written, the count advances by 0 or 1). Entries out of contact only reset history.
+//   2. evaluate: gather the kinematics into structure-of-arrays and run the contact law over all
+//      kept entries in one `omp simd` loop: 8 contacts per AVX-512 instruction. The laws are
+//      written branch-free for this (contact/geometry.hpp).
+//   3. the caller scatters the results in the canonical order (pair_kernel.hpp), so every
+//      particle's force is the same sum, in the same order, as the scalar loop had.
+// Pass 2 computes each contact with the same IEEE operations in the same order as the scalar
+// pair evaluation (no FMA contraction, sim/CMakeLists.txt; vector sqrt and division are exactly
+// rounded), so the results do not depend on the lane a contact lands in, the batch size or the
+// thread count. Only laws without adhesion use it: adhesion acts across a gap and has hysteresis
+// branches, and keeps the scalar path.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "rigtwin/sim/contact/composed.hpp"
+#include "rigtwin/sim/particles.hpp"
+
+namespace rigtwin::sim::detail {
+
+/// Read-only views of the particle arrays pass 2 gathers from.
+struct PairInputs {
+  std::span<const Vec3> pos, vel, omg;
+  std::span<const double> rad, invm, invi, mass;
+  std::span<const std::uint32_t> type;
+  std::size_t types = 1;
+};
+
+/// One sphere of a pair, as the pair geometry needs it.
+struct PairSide {
+  double radius_m, inv_mass, inv_inertia, mass_kg;
+  Vec3 omega_rad_s;
+};
+
+/// The geometry of the pair i, j (contact/geometry.hpp conventions) from inD = x_j - x_i and
+/// inVij = v_i - v_j. One definition for the scalar and the batched loops, so their bits agree.
+/// (Filled through a reference: returned by value, GCC 12 keeps the struct copy and the batched
+/// loop no longer vectorizes.)
+RIGTWIN_FORCE_INLINE void pair_geometry(contact::PairGeometry& g, const Vec3& inD, const Vec3& inVij, const PairSide& inI,
+                                        const PairSide& inJ, double inDt) noexcept {
+  const double r2 = norm2(inD);
+  const double ri = inI.radius_m, rj = inJ.radius_m;
+  const double rs = ri + rj;
+  const double rinv = 1.0 / std::sqrt(r2);
+  const Vec3 nrm = rinv * inD;
+  g.overlap_m = rs - r2 * rinv;
+  const Vec3 vr = inVij + cross(ri * inI.omega_rad_s + rj * inJ.omega_rad_s, nrm);
+  const double vn = dot(vr, nrm);
+  g.overlap_rate_m_s = vn;
+  g.n = nrm;
+  g.vt_m_s = vr - vn * nrm;
+  g.w_rel_rad_s = inI.omega_rad_s - inJ.omega_rad_s;
+  g.r_eff_m = ri * rj / rs;
+  g.m_eff_kg = 1.0 / (inI.inv_mass + inJ.inv_mass);
+  g.inv_inertia_i = inI.inv_inertia;
+  g.inv_inertia_j = inJ.inv_inertia;
+  g.mass_i = inI.mass_kg;
+  g.mass_j = inJ.mass_kg;
+  g.radius_i = ri;
+  g.radius_j = rj;
+  g.dt_s = inDt;
+}
+
+template <class Law>
+class PairBatch {
+ public:
+  using State = typename Law::State;
+  using Params = typename Law::Params;
+  static constexpr bool cHasState = Law::cHasState;
+  /// Pass 1 stops adding particles once this many contacts are waiting: the structure-of-arrays
+  /// of a full batch (about 40 doubles per contact) stays within the 32 KiB L1 data cache.
+  static constexpr std::size_t cFlush = 64;
+
+  void clear() noexcept { mN = 0; }
+  [[nodiscard]] std::size_t size() const noexcept { return mN; }
+
+  /// Pass 1 for list entries [inKb, inKe) of particle inI: keeps those whose spheres overlap
+  /// (r^2 < (R_i + R_j)^2; NaN positions count as overlapping, so the NaN reaches the force and
+  /// the instability check). The others' history is reset (a state that was live ends here).
+  RIGTWIN_FORCE_INLINE void collect(std::uint32_t inI, std::uint32_t inKb, std::uint32_t inKe, std::span<const std::uint32_t> inNbr,
+                                    const PairInputs& inP, std::span<State> ioState) {
+    grow(mN + (inKe - inKb));
+    const Vec3 xi = inP.pos[inI];
+    const double ri = inP.rad[inI];
+    std::uint32_t* __restrict kk = mK.data();
+    std::uint32_t* __restrict jj = mJ.data();
+    std::uint32_t* __restrict ii = mI.data();
+    std::uint32_t* __restrict miss = mMiss.data();
+    const std::size_t n0 = mN;
+    std::size_t n = n0;
+    for (std::uint32_t k = inKb; k < inKe; ++k) {
+      const std::uint32_t j = inNbr[k];
+      const Vec3 d = inP.pos[j] - xi;
+      const double rs = ri + inP.rad[j];
+      // An integer 0 or 1, added: GCC turns two opposite conditional increments into the very
+      // branch this pass exists to avoid, so the miss count is derived instead of counted.
+      const std::size_t hit = static_cast<std::size_t>(!(norm2(d) >= rs * rs));
+      kk[n] = k;
+      jj[n] = j;
+      ii[n] = inI;
+      if constexpr (cHasState) miss[(k - inKb) - (n - n0)] = k;
+      n += hit;
+    }
+    mN = n;
+    if constexpr (cHasState) {
+      // Entries out of contact: most never had history, so this branch is well predicted.
+      const std::size_t m = (inKe - inKb) - (n - n0);
+      for (std::size_t q = 0; q < m; ++q) {
+        State& s = ioState[miss[q]];
+        if (s.live()) s.reset();
+      }
+    }
+  }
+
+  /// Pass 2: gathers and evaluates every kept entry. inUniform: one parameter set for all
+  /// pairs (one particle type), read once instead of gathered per lane.
+  void evaluate(const PairInputs& inP, std::span<const Params> inParams, std::span<const State> inState, double inDt) {
+    gather(inP, inState);
+    if (inParams.size() == 1) {
+      run_lanes<true>(inParams, inDt);
+    } else {
+      run_lanes<false>(inParams, inDt);
+    }
+  }
+
+  // Pass 3 reads these, entry c in [0, size()).
+  [[nodiscard]] std::uint32_t k(std::size_t c) const noexcept { return mK[c]; }
+  [[nodiscard]] std::uint32_t j(std::size_t c) const noexcept { return mJ[c]; }
+  [[nodiscard]] std::uint32_t i(std::size_t c) const noexcept { return mI[c]; }
+  /// Whether the law acted: the overlap computed in pass 2 is > 0 (pass 1's test can keep a
+  /// pair that rounds to zero overlap; it then gets no force and its history is reset).
+  [[nodiscard]] bool touching(std::size_t c) const noexcept { return mOverlap[c] > 0.0; }
+  [[nodiscard]] Vec3 force_i(std::size_t c) const noexcept { return {mFx[c], mFy[c], mFz[c]}; }
+  [[nodiscard]] Vec3 torque_i(std::size_t c) const noexcept { return {mTix[c], mTiy[c], mTiz[c]}; }
+  [[nodiscard]] Vec3 torque_j(std::size_t c) const noexcept { return {mTjx[c], mTjy[c], mTjz[c]}; }
+  [[nodiscard]] double overlap_m(std::size_t c) const noexcept { return mOverlap[c]; }
+  [[nodiscard]] double min_radius_m(std::size_t c) const noexcept { return std::min(mRi[c], mRj[c]); }
+  [[nodiscard]] const State& state(std::size_t c) const noexcept { return mState[c]; }
+
+  [[nodiscard]] std::size_t memory_bytes() const noexcept {
+    return mK.capacity() * (5 * sizeof(std::uint32_t) + cDoubles * sizeof(double)) +
+           mState.capacity() * sizeof(State);
+  }
+
+ private:
+  static constexpr std::size_t cDoubles = 19 + 10;
+
+  void grow(std::size_t inCap) {
+    if (inCap <= mK.size()) return;
+    const std::size_t cap = std::max<std::size_t>(inCap, 2 * cFlush + mK.size());
+    for (auto* v : {&mK, &mJ, &mI, &mPidx, &mMiss}) v->resize(cap);
+    for (auto* v : {&mDx, &mDy, &mDz, &mRi, &mRj, &mVx, &mVy, &mVz, &mWix, &mWiy, &mWiz, &mWjx, &mWjy, &mWjz, &mInvmI,
+                    &mInvmJ, &mInviI, &mInviJ, &mMassI, &mMassJ, &mFx, &mFy, &mFz, &mTix, &mTiy, &mTiz, &mTjx, &mTjy, &mTjz,
+                    &mOverlap})
+      v->resize(cap);
+    if constexpr (cHasState) mState.resize(cap);
+  }
+
+  void gather(const PairInputs& inP, std::span<const State> inState) {
+    for (std::size_t c = 0; c < mN; ++c) {
+      const std::uint32_t i = mI[c], j = mJ[c];
+      const Vec3 d = inP.pos[j] - inP.pos[i];
+      mDx[c] = d.x;
+      mDy[c] = d.y;
+      mDz[c] = d.z;
+      mRi[c] = inP.rad[i];
+      mRj[c] = inP.rad[j];
+      const Vec3 v = inP.vel[i] - inP.vel[j];
+      mVx[c] = v.x;
+      mVy[c] = v.y;
+      mVz[c] = v.z;
+      mWix[c] = inP.omg[i].x;
+      mWiy[c] = inP.omg[i].y;
+      mWiz[c] = inP.omg[i].z;
+      mWjx[c] = inP.omg[j].x;
+      mWjy[c] = inP.omg[j].y;
+      mWjz[c] = inP.omg[j].z;
+      mInvmI[c] = inP.invm[i];
+      mInvmJ[c] = inP.invm[j];
+      mInviI[c] = inP.invi[i];
+      mInviJ[c] = inP.invi[j];
+      mMassI[c] = inP.mass[i];
+      mMassJ[c] = inP.mass[j];
+      mPidx[c] = inP.type[i] * static_cast<std::uint32_t>(inP.types) + inP.type[j];
+      if constexpr (cHasState) mState[c] = inState[mK[c]];
+    }
+  }
+
+  /// The contact law over all kept entries. The geometry is the scalar pair evaluation's, term
+  /// for term (pair_kernel.hpp, eval_pair), so that the bits agree.
+  template <bool kUniform>
+  void run_lanes(std::span<const Params> inParams, double inDt) {
+    const double* __restrict dx = mDx.data();
+    const double* __restrict dy = mDy.data();
+    const double* __restrict dz = mDz.data();
+    const double* __restrict rad_i = mRi.data();
+    const double* __restrict rad_j = mRj.data();
+    const double* __restrict vx = mVx.data();
+    const double* __restrict vy = mVy.data();
+    const double* __restrict vz = mVz.data();
+    const double* __restrict wix = mWix.data();
+    const double* __restrict wiy = mWiy.data();
+    const double* __restrict wiz = mWiz.data();
+    const double* __restrict wjx = mWjx.data();
+    const double* __restrict wjy = mWjy.data();
+    const double* __restrict wjz = mWjz.data();
+    const double* __restrict invm_i = mInvmI.data();
+    const double* __restrict invm_j = mInvmJ.data();
+    const double* __restrict invi_i = mInviI.data();
+    const double* __restrict invi_j = mInviJ.data();
+    const double* __restrict mass_i = mMassI.data();
+    const double* __restrict mass_j = mMassJ.data();
+    const std::uint32_t* __restrict pidx = mPidx.data();
+    double* __restrict fx = mFx.data();
+    double* __restrict fy = mFy.data();
+    double* __restrict fz = mFz.data();
+    double* __restrict tix = mTix.data();
+    double* __restrict tiy = mTiy.data();
+    double* __restrict tiz = mTiz.data();
+    double* __restrict tjx = mTjx.data();
+    double* __restrict tjy = mTjy.data();
+    double* __restrict tjz = mTjz.data();
+    double* __restrict ovl = mOverlap.data();
+    State* __restrict st = mState.data();
+    const Params* __restrict prm_all = inParams.data();
+    const std::size_t n = mN;
+#pragma GCC ivdep
+    for (std::size_t c = 0; c < n; ++c) {
+      const Params& prm = kUniform ? prm_all[0] : prm_all[pidx[c]];
+      const PairSide si{rad_i[c], invm_i[c], invi_i[c], mass_i[c], {wix[c], wiy[c], wiz[c]}};
+      const PairSide sj{rad_j[c], invm_j[c], invi_j[c], mass_j[c], {wjx[c], wjy[c], wjz[c]}};
+      contact::PairGeometry g;
+      pair_geometry(g, {dx[c], dy[c], dz[c]}, {vx[c], vy[c], vz[c]}, si, sj, inDt);
+      State s{};
+      if constexpr (cHasState) s = st[c];
+      const auto res = Law::evaluate_touching(prm, g, s);
+      if constexpr (cHasState) st[c] = s;
+      fx[c] = res.force_i.x;
+      fy[c] = res.force_i.y;
+      fz[c] = res.force_i.z;
+      tix[c] = res.torque_i.x;
+      tiy[c] = res.torque_i.y;
+      tiz[c] = res.torque_i.z;
+      tjx[c] = res.torque_j.x;
+      tjy[c] = res.torque_j.y;
+      tjz[c] = res.torque_j.z;
+      ovl[c] = g.overlap_m;
+    }
+  }
+
+  std::size_t mN = 0;
+  std::vector<std::uint32_t> mK, mJ, mI, mPidx, mMiss;
+  std::vector<double> mDx, mDy, mDz, mRi, mRj, mVx, mVy, mVz, mWix, mWiy, mWiz, mWjx, mWjy, mWjz, mInvmI, mInvmJ, mInviI, mInviJ,
+      mMassI, mMassJ;
+  std::vector<double> mFx, mFy, mFz, mTix, mTiy, mTiz, mTjx, mTjy, mTjz, mOverlap;
+  std::vector<State> mState;
+};
+
+}  // namespace rigtwin::sim::detail

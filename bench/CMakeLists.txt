@@ -6,3 +6,15 @@ foreach(src ${BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE rigtwin::model rigtwin::sim rigtwin::daq rigtwin::db benchmark::benchmark)
   rigtwin_target_defaults(${name})
 endforeach()
+
+# Run time against error (issue 6): a plain program printing one JSON document, not a Google
+# Benchmark (each point is one timed run, not a repeated loop).
+add_executable(accuracy_pareto accuracy_pareto.cpp)
+target_link_libraries(accuracy_pareto PRIVATE rigtwin::model rigtwin::sim nlohmann_json::nlohmann_json spdlog::spdlog)
+rigtwin_target_defaults(accuracy_pareto)
+if(RIGTWIN_BUILD_TESTS)
+  # ~4 s: in the default suite (label bench).
+  add_test(NAME accuracy_pareto_smoke
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:accuracy_pareto> -P ${CMAKE_CURRENT_SOURCE_DIR}/pareto_smoke.cmake)
+  set_tests_properties(accuracy_pareto_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
+endif()

@@ -7,7 +7,7 @@
 // bench/pareto_plot.py turns it into docs/pareto.svg and the table of docs/performance.md.
 //   build/bench/accuracy_pareto [--quick | --smoke] > pareto.json
 // --quick: collisions at every point, beds at Y = 1e7 Pa only (reference 0.05 t_R): < 1 min. --smoke: one collision and one bed point (the CTest check), a few seconds.
-// The full run: ~10 min CPU on the 2-core CI machine.
+// The full run: 6 min CPU on the 2-core CI machine (369 s, 2026-12-14; 25 min wall when loaded).
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -108,6 +108,7 @@ json run_youngs(const Plan& inP, double inY) {
       out["bed_seed_spread"] = {{"skipped", inP.spread ? "cost: one more reference run at this Y" : "not in this mode"}};
     }
   }
+  if (!beds) out["bed_reference"] = {{"skipped", "no beds at this Y (cost)"}};
   json points = json::array();
   for (const double f : inP.fractions) {
     const double dt = f * tr;

@@ -8,7 +8,7 @@
 #
 #   bench/engine_perf.sh [--quick] [--out DIR] [--no-build] [--filter REGEX]
 #
-# Full: ~10 min CPU for the Pareto run and ~6 min for the rates on the 2-core CI machine.
+# Full: 6 min CPU for the Pareto run and ~6 min for the rates on the 2-core CI machine.
 # --quick: Pareto --quick and one repetition of the rates at N <= 10 000 (~3 min).
 # Run it under nice on a shared machine; the programs report CPU seconds beside wall seconds.
 set -euo pipefail

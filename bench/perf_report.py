@@ -48,18 +48,20 @@ def pareto_tables(doc):
     print(f"mode `{doc['mode']}`, total {doc['total_cpu_s']:.0f} CPU s ({doc['total_wall_s']:.0f} wall s); "
           f"precision: double ({doc['precisions'][1]['skipped']})\n")
     print("| Y (Pa) | dt / t_R | steps / contact | e err | t_c err | φ settled err | φ vibrated err | "
-          "φ vib. err vs stiffest | bed CPU s | bed wall s |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    beds = {(y, f): (b, t) for y, f, b, t in bed_points(doc)}
+          "φ vib. err vs stiffest | bed CPU s | bed wall s | front |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|")
+    pts = bed_points(doc)
+    beds = {(y, f): (b, t) for y, f, b, t in pts}
+    on_front = {(pts[i][0], pts[i][1]) for i in front(pts)}
     for y in doc["youngs_moduli"]:
         for p in y["points"]:
             c, b = p["collision"], p.get("bed", {})
             key = (y["youngs_modulus_pa"], p["dt_fraction_of_rayleigh"])
             if "skipped" in b or "unstable" in b:
-                bed = ["skipped" if "skipped" in b else "unstable"] + [""] * 4
+                bed = ["skipped" if "skipped" in b else "unstable"] + [""] * 5
             else:
                 bed = [fmt(b["phi_settled_abs_error"], 2), fmt(b["phi_vibrated_abs_error"], 2),
-                       fmt(beds[key][1], 2), f"{b['cpu_s']:.1f}", f"{b['wall_s']:.1f}"]
+                       fmt(beds[key][1], 2), f"{b['cpu_s']:.1f}", f"{b['wall_s']:.1f}", "●" if key in on_front else ""]
             print(f"| {y['youngs_modulus_pa']:.3g} | {p['dt_fraction_of_rayleigh']} | {c['steps_per_contact']:.1f} | "
                   f"{c['restitution_rel_error']:.2%} | {c['contact_time_rel_error']:.2%} | " + " | ".join(bed) + " |")
     print("\n| Y (Pa) | t_R (s) | default dt (s) | = t_R × | limit | reference φ settled / vibrated | seed spread settled / vibrated |")

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "rigtwin/sim/simulation.hpp"
@@ -94,14 +95,16 @@ inline ParticleStore initial_bed(std::size_t inN) {
   return s;
 }
 
-/// A settled S1 bed (0.04 s of S1 from initial_bed), made once per N.
-inline const ParticleStore& settled_bed(std::size_t inN) {
-  static std::map<std::size_t, ParticleStore> cache;
-  auto it = cache.find(inN);
+/// The S1 bed after inSteps of S1 from initial_bed, made once per (N, steps). The default 20 000
+/// steps (0.04 s) is sim_engine_bench's "settled bed"; the top of a 10 000 bed (16.7 mm loose)
+/// lands only after ~0.06 s, so a bed truly at rest needs ~60 000 steps (sim_scaling_bench).
+inline const ParticleStore& settled_bed(std::size_t inN, std::int64_t inSteps = 20000) {
+  static std::map<std::pair<std::size_t, std::int64_t>, ParticleStore> cache;
+  auto it = cache.find({inN, inSteps});
   if (it == cache.end()) {
     Simulation sim(s1_config(2), initial_bed(inN));
-    sim.step(20000);
-    it = cache.emplace(inN, sim.particles()).first;
+    sim.step(inSteps);
+    it = cache.emplace(std::pair{inN, inSteps}, sim.particles()).first;
   }
   return it->second;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Settled S1 beds of 1 000, 10 000 and 100 000 spheres with the same bed height, for the
 // N-scaling rows of sim_scaling_bench.cpp. Settling 100 000 spheres by simulation costs ~10 min
-// CPU here, so only the 10 000 bed is settled (s1_bed.hpp); the others are cut from it:
+// CPU here, so only the 10 000 bed is settled (s1_bed.hpp, 0.12 s of S1: at rest, the top of the
+// loose fill lands at ~0.06 s); the others are cut from it:
 //  - N < 10 000: the N spheres nearest the axis, in a cylinder just wide enough for them
 //    (R = rho_max + r + 0.05 r): the bed core, without the side-wall layer;
 //  - N > 10 000: square tiles (side 3.6 mm, corners 8 d from the S1 wall, so free of its
@@ -28,6 +29,8 @@ struct ScaledBed {
   ParticleStore particles;
   double container_radius_m = cRc_m;
 };
+
+inline constexpr std::int64_t cSettleSteps = 60000;  ///< 0.12 s of S1
 
 namespace detail {
 
@@ -106,7 +109,7 @@ inline const ScaledBed& scaled_bed(std::size_t inN) {
   static std::map<std::size_t, ScaledBed> cache;
   auto it = cache.find(inN);
   if (it != cache.end()) return it->second;
-  const ParticleStore& base = settled_bed(10000);
+  const ParticleStore& base = settled_bed(10000, cSettleSteps);
   ScaledBed bed;
   if (inN == 10000) {
     bed.particles = base;

@@ -102,7 +102,9 @@ inline const ParticleStore& settled_bed(std::size_t inN, std::int64_t inSteps = 
   static std::map<std::pair<std::size_t, std::int64_t>, ParticleStore> cache;
   auto it = cache.find({inN, inSteps});
   if (it == cache.end()) {
-    Simulation sim(s1_config(2), initial_bed(inN));
+    // One thread: the result is bitwise that of any thread count (EngineDeterminism), and on a
+    // shared machine two OpenMP threads spend their waits spinning.
+    Simulation sim(s1_config(1), initial_bed(inN));
     sim.step(inSteps);
     it = cache.emplace(std::pair{inN, inSteps}, sim.particles()).first;
   }

@@ -33,7 +33,7 @@ mkdir -p "$OUT"
 if [ "$BUILD" = 1 ]; then
   (cd "$ROOT" && cmake --preset ci >&2 && cmake --build build -j2 --target sim_scaling_bench accuracy_pareto >&2)
 fi
-BIN=$ROOT/build/bench
+BIN=${BIN:-$ROOT/build/bench}
 
 REPS=3
 PARETO_MODE=
@@ -44,7 +44,10 @@ if [ "$QUICK" = 1 ]; then
 fi
 
 echo "rates: sim_scaling_bench ($REPS repetitions)" >&2
+# Repetitions interleaved at random, so that a change of load over the minutes of the run spreads
+# over all rows instead of shifting some against others.
 "$BIN/sim_scaling_bench" --benchmark_filter="$FILTER" --benchmark_repetitions="$REPS" \
+  --benchmark_enable_random_interleaving=true \
   --benchmark_format=json --benchmark_out="$OUT/scaling.json" --benchmark_out_format=json >/dev/null
 echo "run time against error: accuracy_pareto $PARETO_MODE" >&2
 "$BIN/accuracy_pareto" $PARETO_MODE >"$OUT/pareto.json"

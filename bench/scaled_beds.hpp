@@ -12,8 +12,9 @@
 //    a cylinder leave seams that must be thinned (tried: phi fell from 0.59 to 0.54 and the bed
 //    kept 0.3 contacts per particle), while stacked copies keep every settled contact and the
 //    same share of wall spheres.
-// Measured (docs/performance.md, "Engine rates by N"): phi and contacts per particle of each bed
-// are the counters of its rows.
+// Measured (docs/performance.md, "Engine rates by N", 2026-12-14): phi 0.592 / 0.591 / 0.582 and
+// 2.03 / 2.30 / 0.83 contacts per particle for 1 000 / 10 000 / 100 000. The stacked bed is not
+// yet at rest after 16 ms (its interfaces still closing); ~25 000 steps would be needed.
 #include <algorithm>
 #include <cmath>
 #include <map>

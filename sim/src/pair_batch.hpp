@@ -114,12 +114,11 @@ class PairBatch {
     }
     mN = n;
     if constexpr (cHasState) {
-      // Entries out of contact: most never had history, so this branch is well predicted.
+      // Entries out of contact lose their history. Stored without looking first: testing
+      // live() loads the state (the history array is L3-sized at 10 000 particles) and the
+      // loads showed up as 9 % of the loop in perf.
       const std::size_t m = (inKe - inKb) - (n - n0);
-      for (std::size_t q = 0; q < m; ++q) {
-        State& s = ioState[miss[q]];
-        if (s.live()) s.reset();
-      }
+      for (std::size_t q = 0; q < m; ++q) ioState[miss[q]] = State{};
     }
   }
 

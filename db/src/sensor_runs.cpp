@@ -140,6 +140,11 @@ SensorRunWriter::SensorRunWriter(Connection& db, const SensorRunInfo& info, std:
       mInsertEvent(db, "INSERT INTO sensor_events (run_id, tick, kind, detail) VALUES (?, ?, ?, ?)"),
       mTouchRun(db, "UPDATE sensor_runs SET last_commit_at = ? WHERE id = ?") {
   validate(db, info);
+  // A committed batch is on the disk, not only in the OS's cache: with synchronous=NORMAL a file
+  // system that turns read-only after a disk error (ext4 errors=remount-ro) drops the cached
+  // commits, and the recorder would have reported samples as kept that are gone. FULL syncs the
+  // WAL at each commit: one fsync per batch (4096 rows or 0.2 s).
+  db.exec("PRAGMA synchronous = FULL");
   // The row and the liveness lock appear together: the lock is taken inside the transaction that
   // inserts the row, so no other process ever sees this run 'running' without a live recorder.
   Transaction tx(db);

@@ -3,8 +3,10 @@
 
 #include <sqlite3.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -21,6 +23,12 @@ std::string system_error_of(sqlite3* db, int rc) {
   return err != 0 ? std::string("; OS: ") + std::strerror(err) : std::string();
 }
 
+/// The file system holding `file` is mounted read-only (statvfs; false when unknown).
+bool on_read_only_fs(const std::string& file) {
+  struct statvfs vfs {};
+  return !file.empty() && ::statvfs(file.c_str(), &vfs) == 0 && (vfs.f_flag & ST_RDONLY) != 0;
+}
+
 std::string describe(int rc, const std::string& file, std::string_view detail) {
   // Friendlier words for the failures a user can fix; the SQLite text follows in brackets.
   std::string what;
@@ -30,7 +38,11 @@ std::string describe(int rc, const std::string& file, std::string_view detail) {
       what = "database is locked by another connection or process (it held the write lock longer than "
              "the busy timeout; retry when it is done)";
       break;
-    case SQLITE_IOERR: what = "disk I/O error (disk full, file size limit or a failing device)"; break;
+    case SQLITE_IOERR:
+      what = on_read_only_fs(file) ? "disk I/O error: its file system is read-only (remounted after a disk error?)"
+                                   : "disk I/O error (disk full, file size limit, a file system turned read-only or "
+                                     "a failing device)";
+      break;
     case SQLITE_READONLY: what = "database is read-only"; break;
     case SQLITE_CANTOPEN: what = "cannot open the database file"; break;
     case SQLITE_NOTADB: what = "file is not an SQLite database"; break;
@@ -63,9 +75,12 @@ Connection::Connection(const std::string& file, OpenMode mode, int busy_timeout_
       throw Error(SQLITE_CANTOPEN, file, file + ": is a directory, not a database file");
     // Honour the file's write-permission bits even when running as root (root's open() would
     // succeed and silently write to a file the user marked read-only).
-    if (exists && mode != OpenMode::read_only &&
-        ((st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0 || ::access(file.c_str(), W_OK) != 0))
-      throw Error(SQLITE_READONLY, file, file + ": database file is read-only (no write permission)");
+    if (exists && mode != OpenMode::read_only) {
+      if ((::access(file.c_str(), W_OK) != 0 && errno == EROFS) || on_read_only_fs(file))
+        throw Error(SQLITE_READONLY, file, file + ": database file is on a read-only file system");
+      if ((st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0 || ::access(file.c_str(), W_OK) != 0)
+        throw Error(SQLITE_READONLY, file, file + ": database file is read-only (no write permission)");
+    }
   }
   int flags = SQLITE_OPEN_NOMUTEX;  // one connection per thread
   switch (mode) {
@@ -80,6 +95,14 @@ Connection::Connection(const std::string& file, OpenMode mode, int busy_timeout_
     mDb = nullptr;
     throw Error(rc, file, describe(rc, file, detail));
   }
+  if (mode != OpenMode::read_only && !is_memory(file) && sqlite3_db_readonly(mDb, "main") == 1) {
+    // SQLite falls back to read-only when the OS refuses to open the file for writing (a file
+    // system that turned read-only without saying so to statvfs, such as ext4 after an error).
+    sqlite3_close(mDb);
+    mDb = nullptr;
+    throw Error(SQLITE_READONLY, file, file + ": database file is read-only (the OS refused to open it for writing: "
+                                              "a read-only file system?)");
+  }
   sqlite3_extended_result_codes(mDb, 1);
   sqlite3_busy_timeout(mDb, busy_timeout_ms);
   try {
@@ -89,7 +112,8 @@ Connection::Connection(const std::string& file, OpenMode mode, int busy_timeout_
     if (mode != OpenMode::read_only && !is_memory(file)) {
       // WAL: readers never block the recorder, and a killed writer leaves only an uncommitted
       // tail in the -wal file. synchronous=NORMAL is durable against process kills (the
-      // committed frames are in the OS) and only risks the last commits on power loss.
+      // committed frames are in the OS) and only risks the last commits on power loss or a
+      // file system that fails; the sensor recorder raises it to FULL (sensor_runs.cpp).
       exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
     }
   } catch (...) {

@@ -1,7 +1,8 @@
-// Fault injection (issue 7): disk full, a read-only database, the database locked by another
-// process (at start and mid-run), the serial device unplugged (pty closed), the TCP peer
-// resetting, a sensor flooding faster than the database takes it. Each ends in a clear message
-// and nothing already recorded is lost: what the file holds is an exact prefix of what was sent.
+// Fault injection (issue 7): disk full, a read-only database (at start; its file system turning
+// read-only mid-run), the database locked by another process (at start and mid-run), the serial
+// device unplugged (pty closed), the TCP peer resetting, a sensor flooding faster than the
+// database takes it. Each ends in a clear message and nothing already recorded is lost: what the
+// file holds is an exact prefix of what was sent.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -18,6 +19,7 @@
 #include <regex>
 #include <thread>
 
+#include "loop_fs.hpp"
 #include "record_test_util.hpp"
 #include "rigtwin/db/schema.hpp"
 
@@ -138,6 +140,68 @@ TEST(Faults, AReadOnlyDatabaseIsRefusedAndLeftUntouched) {
   EXPECT_EQ(slurp_file(dbfile), before);
   ::chmod(dbfile.c_str(), 0644);
   EXPECT_EQ(runs_of(dbfile).size(), 1u);
+  EXPECT_EQ(integrity_of(dbfile), "ok");
+}
+
+TEST(Faults, AFileSystemTurnedReadOnlyMidRunStopsWithAClearMessageAndKeepsEveryCommittedBatch) {
+  TempDir dir;
+  LoopExt4 fs(dir.path);
+  if (!fs.unavailable().empty()) GTEST_SKIP() << fs.unavailable();
+  const auto log = generate_log(dir.path / "run.csv", 10.0);
+  const auto dbfile = fs.path() / "rig.db";
+  const auto err = dir.path / "err.txt";
+  // Five times real time (about 2 s for the whole log): committing a batch every 0.2 s or so.
+  const pid_t rec = spawn_rigtwin({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=5", "--db",
+                                   dbfile.string(), "--quiet"}, {}, "/dev/null", err.string());
+  ASSERT_TRUE(wait_for_rows(dbfile, 5000));
+  ASSERT_TRUE(fs.turn_read_only());
+  const int rc = wait_exit(rec);
+  const std::string text = slurp_file(err);
+  EXPECT_EQ(rc, 1) << text;
+  EXPECT_NE(text.find("recording into " + dbfile.string() + " stopped"), std::string::npos) << text;
+  EXPECT_NE(text.find("disk I/O error"), std::string::npos) << text;
+  EXPECT_NE(text.find("read-only"), std::string::npos) << text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("keeps the ([0-9]+) samples"))) << text;
+  const std::uint64_t kept = std::stoull(m[1]);
+  // Writable again (repaired, mounted anew): every batch the recorder called committed is there.
+  ASSERT_TRUE(fs.remount_writable());
+  ASSERT_EQ(integrity_of(dbfile), "ok");
+  const auto runs = runs_of(dbfile);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].tick_count, kept) << text;
+  EXPECT_GE(kept, 5000u);
+  EXPECT_LT(kept, log.rows());
+  EXPECT_EQ(expect_prefix_of(dbfile, runs[0].run_id, log), kept);
+  // The failed recorder could not close its run; the next one marks it aborted and records.
+  const auto next = run_cli({"daq", "record", "--source", "virtual:?channels=top.x&duration_s=0.1", "--db",
+                             dbfile.string(), "--quiet"});
+  ASSERT_EQ(next.exit_code, 0) << next.err;
+  EXPECT_EQ(runs_of(dbfile)[0].status, db::RunStatus::aborted);
+  EXPECT_EQ(integrity_of(dbfile), "ok");
+  std::printf("[ figures  ] file system read-only mid-run: %llu of %zu samples committed and kept\n",
+              static_cast<unsigned long long>(kept), log.rows());
+}
+
+TEST(Faults, ADatabaseOnAReadOnlyFileSystemIsRefusedAtStartNamingTheFile) {
+  TempDir dir;
+  LoopExt4 fs(dir.path);
+  if (!fs.unavailable().empty()) GTEST_SKIP() << fs.unavailable();
+  const auto dbfile = fs.path() / "rig.db";
+  ASSERT_EQ(run_cli({"daq", "record", "--source", "virtual:?channels=top.x&duration_s=0.2", "--db", dbfile.string(),
+                     "--quiet"}).exit_code, 0);
+  ASSERT_TRUE(fs.turn_read_only());
+  const auto r = run_cli({"daq", "record", "--source", "virtual:?channels=top.x&duration_s=0.2", "--db",
+                          dbfile.string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--db"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(dbfile.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("database file is"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("read-only file system"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs.remount_writable());
+  const auto runs = runs_of(dbfile);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].status, db::RunStatus::complete);
   EXPECT_EQ(integrity_of(dbfile), "ok");
 }
 

@@ -2,12 +2,19 @@
 # The default test suite under the sanitizer presets (CMakePresets.json):
 #   asan  ASan + UBSan (build-asan): every default test (labels long/stress excluded), the CLI
 #         tests running the instrumented rigtwin as their child process;
-#   tsan  ThreadSanitizer (build-tsan): the threaded parts — the recorder's reader/writer threads
-#         and their bounded queue (test_daq BatchQueue, test_record RecordThreads). The DEM core's
-#         OpenMP threads are not run under TSan: libgomp is not instrumented and reports false
-#         races; their determinism tests (tests/sim) check them instead.
-#   asan-fast  the model, daq and db suites under asan only (what CI runs after the release suite)
-#   scripts/run-sanitizers.sh [asan|asan-fast|tsan|all]   (default all)
+#   tsan  ThreadSanitizer (build-tsan): every default test of the suites whose threads are
+#         std::thread, not OpenMP — test_daq (the recorder's bounded queue; the serial, TCP and
+#         replay sources, single-threaded Asio loops, against peer threads in the tests), test_db
+#         (run liveness across threads and processes, the crash tests) and test_record (the
+#         recorder's reader/writer thread pair in-process). The DEM core's OpenMP threads are not
+#         run under TSan: libgomp is not instrumented, so TSan cannot see its barriers and reports
+#         false races; their determinism tests (tests/sim) check them instead. That also leaves
+#         out `sweep --jobs` (a std::thread pool, but each point a DEM run inside libgomp, and the
+#         whole DEM core and app to build under TSan for it): see docs/reliability.md.
+#   asan-fast  the model, daq, db and recorder-thread suites under asan (no DEM core, no
+#         instrumented rigtwin): about a third of the full asan build; CI runs it, then tsan
+#   scripts/run-sanitizers.sh [asan|asan-fast|tsan|all] [ctest arguments]   (default all)
+# Installs only what scripts/install-deps.sh does (GCC's libasan/libubsan/libtsan come with g++).
 # Exits non-zero on any sanitizer report (halt_on_error) or failed test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,47 +24,29 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
 
-run_asan() {
-  [ -f build-asan/build.ninja ] || cmake --preset asan >/dev/null
+# Builds `targets` in build-<preset> and runs the default tests that were built (the suites not
+# built register as *_NOT_BUILT placeholders), timing both.
+build_and_test() {
+  local preset=$1 name=$2
+  shift 2
+  [ -f "build-$preset/build.ninja" ] || cmake --preset "$preset" >/dev/null
   local t0=$SECONDS
-  cmake --build build-asan --target rigtwin test_model test_daq test_db test_record test_app test_sim -j "$jobs"
-  echo "asan: build $((SECONDS - t0)) s"
+  cmake --build "build-$preset" --target "$@" -j "$jobs"
+  echo "$name: build $((SECONDS - t0)) s"
   t0=$SECONDS
-  ctest --preset asan "${CTEST_ARGS[@]}"
-  echo "asan: tests $((SECONDS - t0)) s"
+  ctest --preset "$preset" -E '_NOT_BUILT$' "${CTEST_ARGS[@]}"
+  echo "$name: tests $((SECONDS - t0)) s"
 }
 
-# The fast part CI runs: the model, daq, db and recorder-thread suites (no DEM core, no
-# instrumented rigtwin),
-# about a third of the objects of the full asan build; see docs/reliability.md for the timing.
-run_asan_fast() {
-  [ -f build-asan/build.ninja ] || cmake --preset asan >/dev/null
-  local t0=$SECONDS
-  cmake --build build-asan --target test_model test_daq test_db test_record -j "$jobs"
-  echo "asan-fast: build $((SECONDS - t0)) s"
-  t0=$SECONDS
-  # Only what was built: the suites not built register as *_NOT_BUILT placeholders.
-  ctest --preset asan -E '_NOT_BUILT$' "${CTEST_ARGS[@]}"
-  echo "asan-fast: tests $((SECONDS - t0)) s"
-}
-
-run_tsan() {
-  [ -f build-tsan/build.ninja ] || cmake --preset tsan >/dev/null
-  local t0=$SECONDS
-  # The threads: the batch queue (test_daq) and the recorder's reader/writer pair in-process
-  # (test_record), which needs neither the DEM core nor the rigtwin binary.
-  cmake --build build-tsan --target test_daq test_record -j "$jobs"
-  echo "tsan: build $((SECONDS - t0)) s"
-  t0=$SECONDS
-  ctest --test-dir build-tsan --output-on-failure -j 2 -LE 'long|stress' -R 'BatchQueue|RecordThreads' "${CTEST_ARGS[@]}"
-  echo "tsan: tests $((SECONDS - t0)) s"
-}
-
-CTEST_ARGS=()
+scripts/install-deps.sh
+CTEST_ARGS=("${@:2}")
 case "$which" in
-  asan) run_asan ;;
-  asan-fast) run_asan_fast ;;
-  tsan) run_tsan ;;
-  all) run_asan; run_tsan ;;
-  *) echo "usage: $0 [asan|asan-fast|tsan|all]" >&2; exit 2 ;;
+  asan) build_and_test asan asan rigtwin test_model test_daq test_db test_record test_app test_sim ;;
+  asan-fast) build_and_test asan asan-fast test_model test_daq test_db test_record ;;
+  tsan) build_and_test tsan tsan test_daq test_db test_record ;;
+  all)
+    build_and_test asan asan rigtwin test_model test_daq test_db test_record test_app test_sim
+    build_and_test tsan tsan test_daq test_db test_record
+    ;;
+  *) echo "usage: $0 [asan|asan-fast|tsan|all] [ctest arguments]" >&2; exit 2 ;;
 esac

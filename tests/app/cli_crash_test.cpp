@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -27,7 +28,7 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   // One undisturbed run first: how long a whole replay takes on this machine bounds the kill times.
   const auto t0 = Clock::now();
   ASSERT_EQ(wait_exit(spawn_rigtwin(args)), 0);
-  const double full_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  double full_s = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(expect_prefix_of(dbfile, 1, log), log.rows());
 
   std::mt19937 rng(20260107);
@@ -37,9 +38,13 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   while (kills < 20) {
     ASSERT_LT(finished_first, 20) << "the recorder keeps finishing before the kill (whole run " << full_s << " s)";
     const pid_t child = spawn_rigtwin(args);
-    std::this_thread::sleep_for(std::chrono::duration<double>(at(rng)));
+    const double pause_s = at(rng);
+    std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
     if (::waitpid(child, nullptr, WNOHANG) != 0) {  // it finished first: not a kill
       ++finished_first;
+      // The first run was slow (a loaded machine): a whole run takes at most pause_s, aim inside it.
+      full_s = std::min(full_s, pause_s);
+      at = std::uniform_real_distribution<double>(0.0, 0.95 * full_s);
       continue;
     }
     ::kill(child, SIGKILL);

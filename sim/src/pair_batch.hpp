@@ -155,8 +155,10 @@ class PairBatch {
  private:
   static constexpr std::size_t cDoubles = 19 + 10;
 
-  void grow(std::size_t inCap) {
-    if (inCap <= mK.size()) return;
+  RIGTWIN_FORCE_INLINE void grow(std::size_t inCap) {
+    if (inCap > mK.size()) regrow(inCap);  // rare: the check is inline, the resize is not
+  }
+  [[gnu::noinline]] void regrow(std::size_t inCap) {
     const std::size_t cap = std::max<std::size_t>(inCap, 2 * cFlush + mK.size());
     for (auto* v : {&mK, &mJ, &mI, &mPidx, &mMiss}) v->resize(cap);
     for (auto* v : {&mDx, &mDy, &mDz, &mRi, &mRj, &mVx, &mVy, &mVz, &mWix, &mWiy, &mWiz, &mWjx, &mWjy, &mWjz, &mInvmI,

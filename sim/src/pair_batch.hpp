@@ -16,8 +16,9 @@
 // Pass 2 computes each contact with the same IEEE operations in the same order as the scalar
 // pair evaluation (no FMA contraction, sim/CMakeLists.txt; vector sqrt and division are exactly
 // rounded), so the results do not depend on the lane a contact lands in, the batch size or the
-// thread count. Only laws without adhesion use it: adhesion acts across a gap and has hysteresis
-// branches, and keeps the scalar path.
+// thread count. Only laws with Law::cBatched use it (contact/composed.hpp): adhesion acts across
+// a gap and has hysteresis branches, and EPSD rolling does not vectorize; they keep the scalar
+// path.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

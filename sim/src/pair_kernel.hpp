@@ -37,6 +37,7 @@ class PairKernel final : public KernelBase {
   using State = typename Law::State;
   static constexpr bool cHasState = Law::cHasState;
   static constexpr bool cHasAdhesion = Law::cHasAdhesion;
+  static constexpr bool cBatched = Law::cBatched;  // pair_batch.hpp, or the scalar loop
 
   struct Pending {
     std::uint32_t i, j;
@@ -286,16 +287,16 @@ class PairKernel final : public KernelBase {
       walls_of_block(lo, hi, ioWallContacts, ioRatio);
     };
 
-    // The same two phases through PairBatch (pair_batch.hpp) for laws without adhesion: pass 1
+    // The same two phases through PairBatch (pair_batch.hpp) for the batched laws (Law::cBatched): pass 1
     // collects the touching entries of a run of particles, pass 2 evaluates them lane-parallel,
     // pass 3 below scatters them in exactly the scalar loop's order.
     PairInputs in{pos, vel, omg, rad, invm, invi, mass, type, mTypes};
     const std::span<State> states(mState);
     const std::span<const Params> params(mPairParams);
-    if constexpr (!cHasAdhesion) {
+    if constexpr (cBatched) {
       if (mBatches.size() < nblocks) mBatches.resize(nblocks);
     }
-    // (Generic lambdas: instantiated only where called, i.e. only for laws without adhesion.)
+    // (Generic lambdas: instantiated only where called, i.e. only for batched laws.)
     auto phase_a_batched = [&](auto& ioBatches, std::size_t b, std::size_t& ioContacts, double& ioRatio) {
       auto& batch = ioBatches[b];
       const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
@@ -362,7 +363,7 @@ class PairKernel final : public KernelBase {
       walls_of_block(lo, hi, ioWallContacts, ioRatio);
     };
 
-    if constexpr (!cHasAdhesion) {
+    if constexpr (cBatched) {
       if (nblocks <= 1 || inThreads <= 1) {
         for (std::size_t b = 0; b < nblocks; ++b) phase_a_batched(mBatches, b, contacts, max_ratio);
         for (std::size_t b = 0; b < nblocks; ++b) phase_b_batched(mBatches, b, contacts, wall_contacts, max_ratio);

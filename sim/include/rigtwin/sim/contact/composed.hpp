@@ -34,6 +34,12 @@ constexpr S& state_of(Slot& ioSlot, NoState& ioDummy) noexcept {
   }
 }
 
+/// A sub-law that the batched pair loop (pair_batch.hpp) cannot vectorize says so with
+/// `static constexpr bool cScalarOnly = true;`; a composition holding one runs the scalar pair
+/// loop, which is faster for it than the batched loop run one lane at a time.
+template <class L>
+inline constexpr bool cScalarOnly = requires { requires L::cScalarOnly; };
+
 template <NormalLaw N, TangentialLaw T, RollingLaw R, AdhesionLaw A>
 struct ComposedLaw {
   using Normal = N;
@@ -64,6 +70,9 @@ struct ComposedLaw {
                                       std::is_same_v<typename R::State, NoState> &&
                                       std::is_same_v<typename A::State, NoState>);
   static constexpr bool cHasAdhesion = !std::is_same_v<A, NoAdhesion>;
+  /// Whether the kernel uses the batched, vectorized pair loop: adhesion acts across a gap with
+  /// hysteresis branches, and some laws do not vectorize (cScalarOnly).
+  static constexpr bool cBatched = !cHasAdhesion && !cScalarOnly<N> && !cScalarOnly<T> && !cScalarOnly<R>;
 
   struct Result {
     Vec3 force_i{};

@@ -15,6 +15,10 @@ namespace rigtwin::sim::contact {
 
 struct RollingEpsd {
   static constexpr const char* cName = "epsd";
+  /// Its spring torque beside Mindlin's spring is 6 doubles of history per contact, a layout GCC
+  /// 12 does not vectorize; through the batched loop one lane at a time it ran at 0.54x the S1
+  /// baseline (bench/sim_scaling_bench, idle), so it keeps the scalar pair loop.
+  static constexpr bool cScalarOnly = true;
   struct Params {
     double mu_r = 0.0;
     double eta_r = 0.0;

@@ -297,6 +297,18 @@ class PairKernel final : public KernelBase {
       if (mBatches.size() < nblocks) mBatches.resize(nblocks);
     }
     // (Generic lambdas: instantiated only where called, i.e. only for batched laws.)
+    // Pass 3, common part: entry c's history goes back to its list slot (reset when the pair
+    // turned out not to overlap); a contact counts and may raise the largest overlap ratio.
+    auto take = [&](const auto& inBatch, std::size_t c, std::size_t& ioContacts, double& ioRatio)
+                    __attribute__((always_inline)) -> bool {
+      const bool on = inBatch.touching(c);
+      if constexpr (cHasState) mState[inBatch.k(c)] = on ? inBatch.state(c) : State{};
+      if (!on) return false;
+      ++ioContacts;
+      const double rmin = inBatch.min_radius_m(c);
+      if (inBatch.overlap_m(c) > ioRatio * rmin) ioRatio = inBatch.overlap_m(c) / rmin;
+      return true;
+    };
     auto phase_a_batched = [&](auto& ioBatches, std::size_t b, std::size_t& ioContacts, double& ioRatio) {
       auto& batch = ioBatches[b];
       const std::size_t lo = mBlockBegin[b], hi = mBlockBegin[b + 1];
@@ -309,18 +321,11 @@ class PairKernel final : public KernelBase {
         }
         batch.evaluate(in, params, states, inDt);
         for (std::size_t c = 0; c < batch.size(); ++c) {
-          const std::uint32_t p = batch.i(c), k = batch.k(c);
-          if (!batch.touching(c)) {
-            if constexpr (cHasState) mState[k] = State{};
-            continue;
-          }
-          if constexpr (cHasState) mState[k] = batch.state(c);
-          const std::uint32_t slot = mSlotStart[p] + (k - split_of(p));
+          if (!take(batch, c, ioContacts, ioRatio)) continue;
+          const std::uint32_t p = batch.i(c);
+          const std::uint32_t slot = mSlotStart[p] + (batch.k(c) - split_of(p));
           mSlotActive[slot] = 1;
           mSlot[slot] = {batch.force_i(c), batch.torque_i(c), batch.torque_j(c)};
-          ++ioContacts;
-          const double rmin = batch.min_radius_m(c);
-          if (batch.overlap_m(c) > ioRatio * rmin) ioRatio = batch.overlap_m(c) / rmin;
         }
       }
     };
@@ -340,20 +345,13 @@ class PairKernel final : public KernelBase {
         for (std::size_t p = first; p < i; ++p) {
           Vec3 fi = force[p], ti = torque[p];
           for (; c < batch.size() && batch.i(c) == p; ++c) {
-            const std::uint32_t k = batch.k(c), j = batch.j(c);
-            if (!batch.touching(c)) {
-              if constexpr (cHasState) mState[k] = State{};
-              continue;
-            }
-            if constexpr (cHasState) mState[k] = batch.state(c);
-            ++ioContacts;
+            if (!take(batch, c, ioContacts, ioRatio)) continue;
+            const std::uint32_t j = batch.j(c);
             const Vec3 f = batch.force_i(c);
             fi += f;
             ti += batch.torque_i(c);
             force[j] -= f;
             torque[j] += batch.torque_j(c);
-            const double rmin = batch.min_radius_m(c);
-            if (batch.overlap_m(c) > ioRatio * rmin) ioRatio = batch.overlap_m(c) / rmin;
           }
           add_own_slots(p, fi, ti);
           force[p] = fi;

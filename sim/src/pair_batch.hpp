@@ -20,6 +20,7 @@
 // a gap and has hysteresis branches, and EPSD rolling does not vectorize; they keep the scalar
 // path.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -123,8 +124,8 @@ class PairBatch {
     }
   }
 
-  /// Pass 2: gathers and evaluates every kept entry. inUniform: one parameter set for all
-  /// pairs (one particle type), read once instead of gathered per lane.
+  /// Pass 2: gathers and evaluates every kept entry. With one parameter set (one particle type)
+  /// the parameters are read once instead of gathered per lane.
   void evaluate(const PairInputs& inP, std::span<const Params> inParams, std::span<const State> inState, double inDt) {
     gather(inP, inState);
     if (inParams.size() == 1) {
@@ -149,23 +150,37 @@ class PairBatch {
   [[nodiscard]] const State& state(std::size_t c) const noexcept { return mState[c]; }
 
   [[nodiscard]] std::size_t memory_bytes() const noexcept {
-    return mK.capacity() * (5 * sizeof(std::uint32_t) + cDoubles * sizeof(double)) +
-           mState.capacity() * sizeof(State);
+    std::size_t b = mState.capacity() * sizeof(State);
+    for (const auto* v : index_arrays()) b += v->capacity() * sizeof(std::uint32_t);
+    for (const auto* v : double_arrays()) b += v->capacity() * sizeof(double);
+    return b;
   }
 
  private:
-  static constexpr std::size_t cDoubles = 19 + 10;
+  // Every per-entry array, listed once for growing and for counting bytes.
+  [[nodiscard]] auto index_arrays() const noexcept { return index_arrays_of(*this); }
+  [[nodiscard]] auto index_arrays() noexcept { return index_arrays_of(*this); }
+  [[nodiscard]] auto double_arrays() const noexcept { return double_arrays_of(*this); }
+  [[nodiscard]] auto double_arrays() noexcept { return double_arrays_of(*this); }
+  template <class Self>
+  static auto index_arrays_of(Self& s) noexcept {
+    return std::array{&s.mK, &s.mJ, &s.mI, &s.mPidx, &s.mMiss};
+  }
+  template <class Self>
+  static auto double_arrays_of(Self& s) noexcept {
+    return std::array{&s.mDx,    &s.mDy,    &s.mDz,    &s.mRi,    &s.mRj,    &s.mVx,  &s.mVy,  &s.mVz,  &s.mWix, &s.mWiy,
+                      &s.mWiz,   &s.mWjx,   &s.mWjy,   &s.mWjz,   &s.mInvmI, &s.mInvmJ, &s.mInviI, &s.mInviJ, &s.mMassI,
+                      &s.mMassJ, &s.mFx,    &s.mFy,    &s.mFz,    &s.mTix,   &s.mTiy, &s.mTiz, &s.mTjx, &s.mTjy, &s.mTjz,
+                      &s.mOverlap};
+  }
 
   RIGTWIN_FORCE_INLINE void grow(std::size_t inCap) {
     if (inCap > mK.size()) regrow(inCap);  // rare: the check is inline, the resize is not
   }
   [[gnu::noinline]] void regrow(std::size_t inCap) {
     const std::size_t cap = std::max<std::size_t>(inCap, 2 * cFlush + mK.size());
-    for (auto* v : {&mK, &mJ, &mI, &mPidx, &mMiss}) v->resize(cap);
-    for (auto* v : {&mDx, &mDy, &mDz, &mRi, &mRj, &mVx, &mVy, &mVz, &mWix, &mWiy, &mWiz, &mWjx, &mWjy, &mWjz, &mInvmI,
-                    &mInvmJ, &mInviI, &mInviJ, &mMassI, &mMassJ, &mFx, &mFy, &mFz, &mTix, &mTiy, &mTiz, &mTjx, &mTjy, &mTjz,
-                    &mOverlap})
-      v->resize(cap);
+    for (auto* v : index_arrays()) v->resize(cap);
+    for (auto* v : double_arrays()) v->resize(cap);
     if constexpr (cHasState) mState.resize(cap);
   }
 

@@ -7,18 +7,23 @@
 //    (R = rho_max + r + 0.05 r): the bed core, without the side-wall layer, relaxed 10 000 steps
 //    (without it the contacts per particle climb from 0.6 to 1.8 over the first 10 000 steps);
 //  - N > 10 000: copies of the settled bed stacked in the same 3 mm cylinder, each a layer
-//    (its top + 1.05 r) above the one below, so nothing overlaps, then 8 000 steps (16 ms) for the
-//    interfaces to close, and zeroed. A 10x taller bed, not a 10x wider one: side-by-side tiles of
+//    (its top + 1.05 r) above the one below, so nothing overlaps, then 30 000 steps (60 ms) for
+//    the interfaces to close and the column to come to rest, and zeroed. A 10x taller bed, not a 10x wider one: side-by-side tiles of
 //    a cylinder leave seams that must be thinned (tried: phi fell from 0.59 to 0.54 and the bed
 //    kept 0.3 contacts per particle), while stacked copies keep every settled contact and the
 //    same share of wall spheres.
-// Measured (docs/performance.md, "Engine rates by N", 2026-12-14): phi 0.592 / 0.591 / 0.582 and
-// 2.03 / 2.30 / 0.83 contacts per particle for 1 000 / 10 000 / 100 000. The stacked bed is not
-// yet at rest after 16 ms (its interfaces still closing); ~25 000 steps would be needed.
+// With 8 000 steps (16 ms) the 100 000 bed still had 0.83 contacts per particle against 2.30 for
+// the 10 000 one: its interfaces were still closing. The relaxation runs on every core (3e9
+// particle-steps for the 100 000 bed, ~5.5 min on one thread here; the engine is bitwise
+// independent of the thread count, so the bed does not depend on the machine), and each
+// bed records the largest sphere speed before it was zeroed, so a bench row shows how near to rest
+// its bed was (docs/performance.md, "Engine rates by N").
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <span>
+#include <thread>
 #include <vector>
 
 #include "s1_bed.hpp"
@@ -29,18 +34,27 @@ namespace rigtwin::bench {
 struct ScaledBed {
   ParticleStore particles;
   double container_radius_m = cRc_m;
+  double end_max_speed_m_s = 0.0;  ///< the fastest sphere when the relaxation stopped
 };
 
 inline constexpr std::int64_t cSettleSteps = 60000;      ///< 0.12 s of S1
-inline constexpr std::int64_t cStackRelaxSteps = 8000;   ///< 16 ms: the top copy drops ~1.4 mm
+inline constexpr std::int64_t cStackRelaxSteps = 30000;  ///< 60 ms: the top copy drops ~1.4 mm, then rests
 inline constexpr std::int64_t cCoreRelaxSteps = 10000;   ///< 20 ms: the cut edge settles on its wall
 
 namespace detail {
 
+inline double max_speed_m_s(std::span<const Vec3> inV) {
+  double v2 = 0.0;
+  for (const Vec3& v : inV) v2 = std::max(v2, v.x * v.x + v.y * v.y + v.z * v.z);
+  return std::sqrt(v2);
+}
+
 // The bed after inSteps of S1 in its own container, at rest (velocities zeroed).
 inline ScaledBed relaxed(ScaledBed inBed, std::int64_t inSteps) {
-  Simulation sim(s1_config(1, inBed.container_radius_m), std::move(inBed.particles));
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Simulation sim(s1_config(threads, inBed.container_radius_m), std::move(inBed.particles));
   sim.step(inSteps);
+  inBed.end_max_speed_m_s = max_speed_m_s(sim.particles().velocities());
   sim.zero_velocities();
   inBed.particles = sim.particles();
   return inBed;
@@ -82,6 +96,7 @@ inline const ScaledBed& scaled_bed(std::size_t inN) {
   ScaledBed bed;
   if (inN == 10000) {
     bed.particles = base;
+    bed.end_max_speed_m_s = detail::max_speed_m_s(base.velocities());
   } else if (inN < 10000) {
     bed = detail::core_of(base, inN);
   } else {

@@ -3,7 +3,7 @@
 //  - the vibrate scene: the same bed with the whole container shaken along z,
 //    S = A sin(2 pi f t), f = 100 Hz, Gamma = A (2 pi f)^2 / g = 2.5 (A = 62 um), as the rig does
 //    (the seed paper's Gamma range; peer-scene.md S2 shakes the floor at Gamma 0.36);
-// for N = 1 000, 10 000, 100 000 (scaled_beds.hpp: same bed height, wider container) at 1 and 2
+// for N = 1 000, 10 000, 100 000 (scaled_beds.hpp: a core of, the settled bed, ten copies stacked) at 1 and 2
 // threads, and on the 10 000 bed, 1 thread, with each physics term switched: rolling
 // (none/cdt/epsd), tangential history (none/mindlin), adhesion (none, auto skipped, vdw, jkr,
 // jkr_vdw, auto active, jkr at gamma = 0), wall motion (static, moving at zero amplitude, moving).
@@ -11,7 +11,9 @@
 // match the baseline within the repetitions' spread.
 // Counters: particle_steps_per_s and contacts_per_s (wall clock), particle_steps_per_cpu_s
 // (process CPU, std::clock: the machine is shared), bytes_per_particle, contacts_per_particle,
-// phi (peer region of peers/phi.py at the start).
+// phi (peer region of peers/phi.py at the start), bed_end_max_speed_m_s (how near to rest the bed
+// was made: the fastest sphere when its relaxation stopped; the settled 10 000 bed keeps its
+// velocities, the others are zeroed after it).
 //   build/bench/sim_scaling_bench --benchmark_repetitions=3 --benchmark_format=json
 #include <benchmark/benchmark.h>
 
@@ -75,6 +77,7 @@ void run_bed(benchmark::State& ioState, std::size_t inN, int inThreads, const st
   ioState.counters["contacts_per_particle"] = static_cast<double>(sim.contact_count()) / n;
   const SphereArrays a = sphere_arrays(bed.particles);
   ioState.counters["phi"] = peer_packing_fraction(a.span(), bed.container_radius_m, 0.0, 2.0 * cR_m).packing_fraction;
+  ioState.counters["bed_end_max_speed_m_s"] = bed.end_max_speed_m_s;
   ioState.counters["N"] = n;
 }
 

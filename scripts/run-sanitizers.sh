@@ -12,7 +12,8 @@
 #         out `sweep --jobs` (a std::thread pool, but each point a DEM run inside libgomp, and the
 #         whole DEM core and app to build under TSan for it): see docs/reliability.md.
 #   asan-fast  the model, daq, db and recorder-thread suites under asan (no DEM core, no
-#         instrumented rigtwin): about a third of the full asan build; CI runs it, then tsan
+#         instrumented rigtwin): about a third of the full asan build, for a quick check by hand
+#   all   asan, then tsan: what CI runs (.ci/run)
 #   scripts/run-sanitizers.sh [asan|asan-fast|tsan|all] [ctest arguments]   (default all)
 # Installs only what scripts/install-deps.sh does (GCC's libasan/libubsan/libtsan come with g++).
 # Exits non-zero on any sanitizer report (halt_on_error) or failed test.

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <optional>
 #include <thread>
 
 #include "loop_fs.hpp"
@@ -27,6 +27,19 @@ namespace rigtwin::test {
 namespace {
 
 using namespace std::chrono_literals;
+
+// N of the recorder's "... keeps the N samples ..." message, if it says so. (Not std::regex: GCC
+// 12 with -fsanitize=address -O2 warns maybe-uninitialized inside <regex>, an error under -Werror.)
+std::optional<std::uint64_t> kept_samples_in(const std::string& inText) {
+  const std::string key = "keeps the ";
+  for (auto at = inText.find(key); at != std::string::npos; at = inText.find(key, at + 1)) {
+    std::size_t end = at + key.size();
+    while (end < inText.size() && inText[end] >= '0' && inText[end] <= '9') ++end;
+    if (end == at + key.size() || inText.compare(end, 8, " samples") != 0) continue;
+    return std::stoull(inText.substr(at + key.size(), end - at - key.size()));
+  }
+  return std::nullopt;
+}
 using nlohmann::json;
 
 bool has_event(const std::filesystem::path& dbfile, std::int64_t run, const std::string& kind, const std::string& text) {
@@ -112,9 +125,9 @@ TEST(Faults, DiskFullStopsWithAClearMessageAndKeepsEveryCommittedSample) {
   EXPECT_GT(runs[0].tick_count, 1000u);
   EXPECT_LT(runs[0].tick_count, log.rows());
   // The message states exactly what the file keeps.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(text, m, std::regex("keeps the ([0-9]+) samples"))) << text;
-  EXPECT_EQ(std::stoull(m[1]), runs[0].tick_count);
+  const auto kept = kept_samples_in(text);
+  ASSERT_TRUE(kept.has_value()) << text;
+  EXPECT_EQ(*kept, runs[0].tick_count);
   EXPECT_EQ(expect_prefix_of(dbfile, runs[0].run_id, log), runs[0].tick_count);
   // With room again, the next recorder closes the run (aborted unless the failed one could) and records.
   const auto next = run_cli({"daq", "record", "--source", "virtual:?channels=top.x&duration_s=0.1", "--db",
@@ -161,9 +174,9 @@ TEST(Faults, AFileSystemTurnedReadOnlyMidRunStopsWithAClearMessageAndKeepsEveryC
   EXPECT_NE(text.find("recording into " + dbfile.string() + " stopped"), std::string::npos) << text;
   EXPECT_NE(text.find("disk I/O error"), std::string::npos) << text;
   EXPECT_NE(text.find("read-only"), std::string::npos) << text;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(text, m, std::regex("keeps the ([0-9]+) samples"))) << text;
-  const std::uint64_t kept = std::stoull(m[1]);
+  const auto kept_opt = kept_samples_in(text);
+  ASSERT_TRUE(kept_opt.has_value()) << text;
+  const std::uint64_t kept = *kept_opt;
   // Writable again (repaired, mounted anew): every batch the recorder called committed is there.
   ASSERT_TRUE(fs.remount_writable());
   ASSERT_EQ(integrity_of(dbfile), "ok");

@@ -36,12 +36,15 @@ TEST(Load, SixtySecondsOfNineChannelsAt5kHzReplayedAtMaxSpeedKeepEverySample) {
 TEST(Load, TwoRecordersOnOneDatabaseAtOnceKeepBothRunsWholeAndAliveness) {
   TempDir dir;
   const auto log = generate_log(dir.path / "half.csv", 30.0);
+  const auto log_b = generate_log(dir.path / "b.csv", 10.0);
   const auto dbfile = dir.path / "rig.db";
   const auto out_a = dir.path / "a.json", out_b = dir.path / "b.json", err_a = dir.path / "a.err",
              err_b = dir.path / "b.err";
-  // A is paced (30 s of log in ~3 s), B runs flat out and starts while A records: B must not
-  // take A's live run for a killed one, and both commit batches into one file concurrently.
-  const pid_t a = spawn_rigtwin({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=10", "--db",
+  // A is paced (30 s of log in ~6 s), B runs 10 s of log flat out and starts while A records: B
+  // must not take A's live run for a killed one, and both commit batches into one file
+  // concurrently. B takes ~0.1 s in release and ~3 s under ASan (50 000 rows at ~17 000 rows/s),
+  // so A's 6 s outlast it in both (at speed 10 and 30 s of B, ASan's B outlasted A).
+  const pid_t a = spawn_rigtwin({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=5", "--db",
                                  dbfile.string(), "--json", "--quiet"}, {}, out_a.string(), err_a.string());
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   bool started = false;
@@ -54,7 +57,7 @@ TEST(Load, TwoRecordersOnOneDatabaseAtOnceKeepBothRunsWholeAndAliveness) {
     }
   }
   ASSERT_TRUE(started);
-  const pid_t b = spawn_rigtwin({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max", "--db",
+  const pid_t b = spawn_rigtwin({"daq", "record", "--source", "replay:" + log_b.file.string() + "?speed=max", "--db",
                                  dbfile.string(), "--json", "--quiet"}, {}, out_b.string(), err_b.string());
   const int rc_b = wait_exit(b);
   const auto runs_mid = runs_of(dbfile);
@@ -66,13 +69,12 @@ TEST(Load, TwoRecordersOnOneDatabaseAtOnceKeepBothRunsWholeAndAliveness) {
   const auto ja = json::parse(slurp_file(out_a)), jb = json::parse(slurp_file(out_b));
   EXPECT_EQ(jb["stale_runs_aborted"], 0);
   EXPECT_EQ(ja["samples"], log.rows());
-  EXPECT_EQ(jb["samples"], log.rows());
+  EXPECT_EQ(jb["samples"], log_b.rows());
   const auto runs = runs_of(dbfile);
   ASSERT_EQ(runs.size(), 2u);
-  for (const auto& run : runs) {
-    EXPECT_EQ(run.status, db::RunStatus::complete);
-    EXPECT_EQ(expect_prefix_of(dbfile, run.run_id, log), log.rows());
-  }
+  for (const auto& run : runs) EXPECT_EQ(run.status, db::RunStatus::complete);
+  EXPECT_EQ(expect_prefix_of(dbfile, runs[0].run_id, log), log.rows());
+  EXPECT_EQ(expect_prefix_of(dbfile, runs[1].run_id, log_b), log_b.rows());
   EXPECT_EQ(integrity_of(dbfile), "ok");
 }
 

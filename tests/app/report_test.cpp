@@ -11,9 +11,9 @@
 #include <limits>
 #include <numbers>
 #include <random>
-#include <regex>
 #include <rigtwin/model/kinematics.hpp>
 #include <string>
+#include <string_view>
 
 #include "report_data.hpp"
 #include "report_figures.hpp"
@@ -51,9 +51,21 @@ std::vector<std::string> external_references(const std::string& html) {
   return found;
 }
 
+// Whether a whole word (a maximal run of a-z) of the lowercased page is nan, inf or infinity.
+// (Scanned by hand, not with std::regex: GCC 12 with -fsanitize=address -O2 warns
+// maybe-uninitialized inside <regex>, an error in the asan preset's -Werror build.)
 bool has_nan_or_inf(const std::string& html) {
-  static const std::regex re("(^|[^a-z])(nan|inf|infinity)([^a-z]|$)");
-  return std::regex_search(lower(html), re);
+  const std::string h = lower(html);
+  auto letter = [](char c) { return c >= 'a' && c <= 'z'; };
+  for (std::size_t i = 0; i < h.size();) {
+    if (!letter(h[i])) { ++i; continue; }
+    std::size_t j = i;
+    while (j < h.size() && letter(h[j])) ++j;
+    const std::string_view word(h.data() + i, j - i);
+    if (word == "nan" || word == "inf" || word == "infinity") return true;
+    i = j;
+  }
+  return false;
 }
 
 /// The marks of each <g class="series"> block (series groups hold no nested <g>).
@@ -363,10 +375,15 @@ TEST(ReportFigures, ExactSineHasZeroResidualAndPsdBinsHoldEverySample) {
   const auto h = rt::psd_figure(p);
   ASSERT_TRUE(h.has_value());
   // Sum the per-bar counts from the hover titles: every sample lands in exactly one bin.
-  static const std::regex re("µm: ([0-9]+) particles");
+  const std::string& svg = h->svg;
+  const std::string key = "µm: ";
   int total = 0;
-  for (std::sregex_iterator it(h->svg.begin(), h->svg.end(), re), end; it != end; ++it)
-    total += std::stoi((*it)[1]);
+  for (auto at = svg.find(key); at != std::string::npos; at = svg.find(key, at + 1)) {
+    std::size_t end = at + key.size();
+    while (end < svg.size() && svg[end] >= '0' && svg[end] <= '9') ++end;
+    if (end > at + key.size() && svg.compare(end, 10, " particles") == 0)
+      total += std::stoi(svg.substr(at + key.size(), end - at - key.size()));
+  }
   EXPECT_EQ(total, 100);
 }
 

@@ -3,7 +3,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE rigtwin::model rigtwin::sim rigtwin::daq rigtwin::db benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE rigtwin::model rigtwin::sim rigtwin::daq rigtwin::db benchmark::benchmark spdlog::spdlog)
   rigtwin_target_defaults(${name})
 endforeach()
 

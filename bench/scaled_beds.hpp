@@ -8,10 +8,10 @@
 //    (without it the contacts per particle climb from 0.6 to 1.8 over the first 10 000 steps);
 //  - N > 10 000: copies of the settled bed stacked in the same 3 mm cylinder, each a layer
 //    (its top + 1.05 r) above the one below, so nothing overlaps, then 30 000 steps (60 ms) for
-//    the interfaces to close and the column to come to rest, and zeroed. A 10x taller bed, not a 10x wider one: side-by-side tiles of
-//    a cylinder leave seams that must be thinned (tried: phi fell from 0.59 to 0.54 and the bed
-//    kept 0.3 contacts per particle), while stacked copies keep every settled contact and the
-//    same share of wall spheres.
+//    the interfaces to close and the column to come to rest, and zeroed. A 10x taller bed, not a
+//    10x wider one: side-by-side tiles of a cylinder leave seams that must be thinned (tried: phi
+//    fell from 0.59 to 0.54 and the bed kept 0.3 contacts per particle), while stacked copies keep
+//    every settled contact and the same share of wall spheres.
 // With 8 000 steps (16 ms) the 100 000 bed still had 0.83 contacts per particle against 2.30 for
 // the 10 000 one: its interfaces were still closing. The relaxation runs on every core (3e9
 // particle-steps for the 100 000 bed, ~5.5 min on one thread here; the engine is bitwise

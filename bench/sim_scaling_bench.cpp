@@ -3,10 +3,11 @@
 //  - the vibrate scene: the same bed with the whole container shaken along z,
 //    S = A sin(2 pi f t), f = 100 Hz, Gamma = A (2 pi f)^2 / g = 2.5 (A = 62 um), as the rig does
 //    (the seed paper's Gamma range; peer-scene.md S2 shakes the floor at Gamma 0.36);
-// for N = 1 000, 10 000, 100 000 (scaled_beds.hpp: a core of, the settled bed, ten copies stacked) at 1 and 2
-// threads, and on the 10 000 bed, 1 thread, with each physics term switched: rolling
-// (none/cdt/epsd), tangential history (none/mindlin), adhesion (none, auto skipped, vdw, jkr,
-// jkr_vdw, auto active, jkr at gamma = 0), wall motion (static, moving at zero amplitude, moving).
+// for N = 1 000, 10 000, 100 000 (scaled_beds.hpp: the core of the settled 10 000 bed, that bed,
+// ten copies of it stacked) at 1 and 2 threads, and on the 10 000 bed, 1 thread, with each
+// physics term switched: rolling (none/cdt/epsd), tangential history (none/mindlin), adhesion
+// (none, auto skipped, vdw, jkr, jkr_vdw, auto active, jkr at gamma = 0), wall motion (static,
+// moving at zero amplitude, moving).
 // A term that is "none" or skipped is compiled out of the kernel (simulation.hpp), so its row must
 // match the baseline within the repetitions' spread.
 // Counters: particle_steps_per_s and contacts_per_s (wall clock), particle_steps_per_cpu_s
@@ -16,6 +17,8 @@
 // velocities, the others are zeroed after it).
 //   build/bench/sim_scaling_bench --benchmark_repetitions=3 --benchmark_format=json
 #include <benchmark/benchmark.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 
 #include <ctime>
 #include <functional>
@@ -135,6 +138,9 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The engine logs through spdlog's default logger, to stdout; stdout carries the JSON alone.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("scaling"));
+  spdlog::set_level(spdlog::level::warn);
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

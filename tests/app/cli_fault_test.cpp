@@ -40,6 +40,7 @@ std::optional<std::uint64_t> kept_samples_in(const std::string& inText) {
   }
   return std::nullopt;
 }
+
 using nlohmann::json;
 
 bool has_event(const std::filesystem::path& dbfile, std::int64_t run, const std::string& kind, const std::string& text) {

@@ -361,31 +361,28 @@ class PairKernel final : public KernelBase {
       walls_of_block(lo, hi, ioWallContacts, ioRatio);
     };
 
-    if constexpr (cBatched) {
-      if (nblocks <= 1 || inThreads <= 1) {
-        for (std::size_t b = 0; b < nblocks; ++b) phase_a_batched(mBatches, b, contacts, max_ratio);
-        for (std::size_t b = 0; b < nblocks; ++b) phase_b_batched(mBatches, b, contacts, wall_contacts, max_ratio);
-      } else {
-#pragma omp parallel num_threads(inThreads) reduction(max : max_ratio) reduction(+ : contacts, wall_contacts)
-        {
-          const auto t = static_cast<std::size_t>(omp_get_thread_num());
-          const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-          for (std::size_t b = t; b < nblocks; b += nt) phase_a_batched(mBatches, b, contacts, max_ratio);
-#pragma omp barrier
-          for (std::size_t b = t; b < nblocks; b += nt) phase_b_batched(mBatches, b, contacts, wall_contacts, max_ratio);
-        }
-      }
-    } else if (nblocks <= 1 || inThreads <= 1) {
-      for (std::size_t b = 0; b < nblocks; ++b) phase_a(b, contacts, max_ratio);
-      for (std::size_t b = 0; b < nblocks; ++b) phase_b(b, contacts, wall_contacts, max_ratio);
+    // The block's two phases through the batched or the scalar loop, one dispatch for both.
+    auto run_a = [&](std::size_t b, std::size_t& ioContacts, double& ioRatio) __attribute__((always_inline)) {
+      if constexpr (cBatched) phase_a_batched(mBatches, b, ioContacts, ioRatio);
+      else phase_a(b, ioContacts, ioRatio);
+    };
+    auto run_b = [&](std::size_t b, std::size_t& ioContacts, std::size_t& ioWallContacts, double& ioRatio)
+                     __attribute__((always_inline)) {
+      if constexpr (cBatched) phase_b_batched(mBatches, b, ioContacts, ioWallContacts, ioRatio);
+      else phase_b(b, ioContacts, ioWallContacts, ioRatio);
+    };
+    if (nblocks <= 1 || inThreads <= 1) {
+      for (std::size_t b = 0; b < nblocks; ++b) run_a(b, contacts, max_ratio);
+      for (std::size_t b = 0; b < nblocks; ++b) run_b(b, contacts, wall_contacts, max_ratio);
     } else {
+      // The reduction variables are each thread's private copies inside the region.
 #pragma omp parallel num_threads(inThreads) reduction(max : max_ratio) reduction(+ : contacts, wall_contacts)
       {
         const auto t = static_cast<std::size_t>(omp_get_thread_num());
         const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-        for (std::size_t b = t; b < nblocks; b += nt) phase_a(b, contacts, max_ratio);
+        for (std::size_t b = t; b < nblocks; b += nt) run_a(b, contacts, max_ratio);
 #pragma omp barrier
-        for (std::size_t b = t; b < nblocks; b += nt) phase_b(b, contacts, wall_contacts, max_ratio);
+        for (std::size_t b = t; b < nblocks; b += nt) run_b(b, contacts, wall_contacts, max_ratio);
       }
     }
     ForceStats st;

@@ -40,15 +40,23 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
     const pid_t child = spawn_rigtwin(args);
     const double pause_s = at(rng);
     std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
-    if (::waitpid(child, nullptr, WNOHANG) != 0) {  // it finished first: not a kill
+    // The kill can lose the race: the recorder may end between the last look and the signal (a
+    // zombie takes the signal and still reports exit 0). Such a run is not a kill, it finished
+    // first; CI under ASan met exactly this (stop 11).
+    ::kill(child, SIGKILL);
+    const int rc = wait_exit(child);
+    if (rc == 0) {
       ++finished_first;
       // The first run was slow (a loaded machine): a whole run takes at most pause_s, aim inside it.
       full_s = std::min(full_s, pause_s);
       at = std::uniform_real_distribution<double>(0.0, 0.95 * full_s);
+      const auto whole = runs_of(dbfile).back();
+      ASSERT_EQ(whole.status, db::RunStatus::complete);
+      ASSERT_EQ(expect_prefix_of(dbfile, whole.run_id, log), log.rows());
+      samples_checked += log.rows();
       continue;
     }
-    ::kill(child, SIGKILL);
-    ASSERT_EQ(wait_exit(child), 128 + SIGKILL);
+    ASSERT_EQ(rc, 128 + SIGKILL);
     ++kills;
     ASSERT_EQ(integrity_of(dbfile), "ok") << "after kill " << kills;
     const auto runs = runs_of(dbfile);
@@ -82,8 +90,10 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   EXPECT_EQ(integrity_of(dbfile), "ok");
   RecordProperty("kills", kills);
   RecordProperty("samples_checked", static_cast<int>(samples_checked));
-  std::printf("[ figures  ] daq record: %d SIGKILLs (%d runs left running), %zu samples x 9 compared bit for bit, "
-              "whole replay %.2f s\n", kills, left_running, samples_checked, full_s);
+  RecordProperty("finished_before_the_kill", finished_first);
+  std::printf("[ figures  ] daq record: %d SIGKILLs (%d runs left running, %d finished before the kill), %zu samples "
+              "x 9 compared bit for bit, whole replay %.2f s\n", kills, left_running, finished_first, samples_checked,
+              full_s);
 }
 
 TEST(CrashSafety, ExperimentAddKilledAtTwentyRandomMomentsLeavesOnlyWholeExperiments) {

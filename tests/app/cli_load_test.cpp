@@ -2,6 +2,7 @@
 // sample (60 s here; the one-hour run is cli_load_long_test.cpp, label "long"), and two
 // recorders writing one database at the same time neither corrupt nor abort each other.
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -35,17 +36,17 @@ TEST(Load, SixtySecondsOfNineChannelsAt5kHzReplayedAtMaxSpeedKeepEverySample) {
 
 TEST(Load, TwoRecordersOnOneDatabaseAtOnceKeepBothRunsWholeAndAliveness) {
   TempDir dir;
-  const auto log = generate_log(dir.path / "half.csv", 30.0);
+  const auto log = generate_log(dir.path / "a.csv", 30.0);
   const auto log_b = generate_log(dir.path / "b.csv", 10.0);
   const auto dbfile = dir.path / "rig.db";
-  const auto out_a = dir.path / "a.json", out_b = dir.path / "b.json", err_a = dir.path / "a.err",
-             err_b = dir.path / "b.err";
-  // A is paced (30 s of log in ~6 s), B runs 10 s of log flat out and starts while A records: B
-  // must not take A's live run for a killed one, and both commit batches into one file
-  // concurrently. B takes ~0.1 s in release and ~3 s under ASan (50 000 rows at ~17 000 rows/s),
-  // so A's 6 s outlast it in both (at speed 10 and 30 s of B, ASan's B outlasted A).
-  const pid_t a = spawn_rigtwin({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=5", "--db",
-                                 dbfile.string(), "--json", "--quiet"}, {}, out_a.string(), err_a.string());
+  const auto out_b = dir.path / "b.json", err_a = dir.path / "a.err", err_b = dir.path / "b.err";
+  // A replays its 30 s log in real time, B runs 10 s of log flat out and starts while A records:
+  // B must not take A's live run for a killed one, and both commit batches into one file
+  // concurrently. B takes ~0.1 s in release and ~3 s under ASan; A is stopped by the operator's
+  // SIGTERM once B has ended, so no pace has to outlast B on a loaded machine (a paced A of 6 s
+  // did not, under ASan with four tests on two cores).
+  const pid_t a = spawn_rigtwin({"daq", "record", "--source", "replay:" + log.file.string() + "?speed=1", "--db",
+                                 dbfile.string(), "--quiet"}, {}, "/dev/null", err_a.string());
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   bool started = false;
   while (!started && std::chrono::steady_clock::now() < deadline) {
@@ -61,19 +62,26 @@ TEST(Load, TwoRecordersOnOneDatabaseAtOnceKeepBothRunsWholeAndAliveness) {
                                  dbfile.string(), "--json", "--quiet"}, {}, out_b.string(), err_b.string());
   const int rc_b = wait_exit(b);
   const auto runs_mid = runs_of(dbfile);
+  ::kill(a, SIGTERM);
   const int rc_a = wait_exit(a);
-  ASSERT_EQ(rc_a, 0) << slurp_file(err_a);
   ASSERT_EQ(rc_b, 0) << slurp_file(err_b);
   ASSERT_EQ(runs_mid.size(), 2u);
-  EXPECT_EQ(runs_mid[0].status, db::RunStatus::running) << "A was still recording when B ended";
-  const auto ja = json::parse(slurp_file(out_a)), jb = json::parse(slurp_file(out_b));
+  ASSERT_EQ(runs_mid[0].status, db::RunStatus::running) << "A ended (30 s of log in real time) before B did";
+  EXPECT_EQ(rc_a, 128 + SIGTERM) << slurp_file(err_a);
+  const auto jb = json::parse(slurp_file(out_b));
   EXPECT_EQ(jb["stale_runs_aborted"], 0);
-  EXPECT_EQ(ja["samples"], log.rows());
   EXPECT_EQ(jb["samples"], log_b.rows());
   const auto runs = runs_of(dbfile);
   ASSERT_EQ(runs.size(), 2u);
-  for (const auto& run : runs) EXPECT_EQ(run.status, db::RunStatus::complete);
-  EXPECT_EQ(expect_prefix_of(dbfile, runs[0].run_id, log), log.rows());
+  // A: stopped by request, so aborted, with every sample it read stored: an exact prefix of its
+  // log, at least what it had when B ended, and no fewer than its own tick count says.
+  EXPECT_EQ(runs[0].status, db::RunStatus::aborted);
+  const std::size_t kept_a = expect_prefix_of(dbfile, runs[0].run_id, log);
+  EXPECT_EQ(kept_a, runs[0].tick_count);
+  EXPECT_GE(kept_a, runs_mid[0].tick_count);
+  EXPECT_GT(kept_a, 0u);
+  // B: complete, every row bit for bit.
+  EXPECT_EQ(runs[1].status, db::RunStatus::complete);
   EXPECT_EQ(expect_prefix_of(dbfile, runs[1].run_id, log_b), log_b.rows());
   EXPECT_EQ(integrity_of(dbfile), "ok");
 }

@@ -144,9 +144,16 @@ void Simulation::Impl::choose_adhesion() {
       adhesion = AdhesionModel::jkr_vdw;
       term = {"adhesion", "jkr_vdw", true, "auto: Bond number " + fmt_g(bo) + " >= " + fmt_g(cfg.model.auto_bond_threshold)};
     }
+  } else if (adhesion != AdhesionModel::none && wmax == 0.0) {
+    // Every law here scales with w (JKR pull-off 1.5 pi w R*, Hamaker A_H = 24 pi D_min^2 w/2):
+    // with w = 0 for every pair and wall they add no force, and JKR's contact radius reduces to
+    // Hertz's. Compiling them in would still run the Newton solve for a on every contact (0.54x
+    // the baseline, docs/performance.md), so the requested term is compiled out, as `auto` does.
+    term = {"adhesion", "none", false,
+            "requested " + std::string(to_string(adhesion)) + ", but w = 0 J/m^2 for every pair: no adhesive force, compiled out"};
+    adhesion = AdhesionModel::none;
   } else if (adhesion != AdhesionModel::none) {
     term.reason = "requested; w_max = " + fmt_g(wmax) + " J/m^2";
-    if (wmax == 0.0) term.reason += " (zero surface energy: no force)";
   } else {
     term.reason = "not requested";
   }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "engine_test_util.hpp"
@@ -137,6 +138,59 @@ TEST(AutoAdhesion, SkipsWhenBondNumberIsSmallAndSaysSo) {
   for (const auto& t : sim2.physics_terms()) {
     if (t.name == "adhesion") {
       EXPECT_TRUE(t.active) << t.reason;
+    }
+  }
+}
+
+// A scene pays only for the physics it uses: adhesion requested by name, but w = 0 for every
+// pair and wall, adds no force (every law here scales with w), so it is compiled out and the bed
+// follows the no-adhesion trajectory bit for bit (before, JKR ran its contact-radius Newton solve
+// on every contact for nothing: 0.54x the baseline, docs/performance.md).
+TEST(AutoAdhesion, RequestedAdhesionWithZeroSurfaceEnergyIsCompiledOutAndSaysSo) {
+  MaterialProps m = test::peer_material();
+  m.surface_energy_j_m2 = 0.0;
+  EngineConfig base = test::bare_config(m, 2e-6);
+  base.model.tangential = TangentialModel::mindlin_history;
+  base.model.rolling = RollingModel::cdt;
+  base.gravity_m_s2 = {0, 0, -9.81};
+  add_cylinder_container(base, 2e-3, 0.0, std::nullopt);
+  base.wall_materials.front().surface_energy_j_m2 = 0.0;
+  const ParticleStore bed = test::random_bed(300, 2e-3, 1.5e-3, 5);
+  Simulation plain(base, bed);
+  plain.step(6000);  // 12 ms: the bed has landed
+  ASSERT_GT(plain.contact_count(), 50u);
+  for (const AdhesionModel requested : {AdhesionModel::jkr, AdhesionModel::vdw, AdhesionModel::jkr_vdw}) {
+    EngineConfig cfg = base;
+    cfg.model.adhesion = requested;
+    Simulation sim(cfg, bed);
+    bool found = false;
+    for (const auto& t : sim.physics_terms()) {
+      if (t.name != "adhesion") continue;
+      found = true;
+      EXPECT_FALSE(t.active) << to_string(requested);
+      EXPECT_EQ(t.model, "none");
+      EXPECT_NE(t.reason.find("w = 0 J/m^2 for every pair"), std::string::npos) << t.reason;
+      EXPECT_NE(t.reason.find(std::string(to_string(requested))), std::string::npos) << t.reason;
+    }
+    EXPECT_TRUE(found);
+    sim.step(6000);
+    ASSERT_EQ(sim.particles().size(), plain.particles().size());
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+      ASSERT_EQ(std::memcmp(&sim.particles().positions()[i], &plain.particles().positions()[i], sizeof(Vec3)), 0)
+          << to_string(requested) << ", particle " << i;
+    }
+  }
+  // One pair with w > 0 keeps the requested law: here particle on particle, while the walls stay
+  // at w = 0 (under either mixing rule a wall pair with one w = 0 may mix to zero; the pair of
+  // particles cannot).
+  EngineConfig pairs_only = base;
+  pairs_only.model.adhesion = AdhesionModel::jkr;
+  pairs_only.materials.front().surface_energy_j_m2 = 0.01;
+  Simulation sticky(pairs_only, bed);
+  for (const auto& t : sticky.physics_terms()) {
+    if (t.name == "adhesion") {
+      EXPECT_TRUE(t.active) << t.reason;
+      EXPECT_EQ(t.model, "jkr");
     }
   }
 }

@@ -8,7 +8,9 @@
 // limit and the spring is reset to carry that force alone. LIGGGHTS checks only the
 // spring and adds damping below the limit, so at the onset of a fast sliding contact its total
 // can exceed mu |F_n| (9 % too much tangential impulse in Chung & Ooi's oblique impact test 4);
-// the peers' packings agree within 0.002 with either convention (peers/README).
+// the peers' packings agree within 0.002 with either convention (peers/README). Measured here:
+// LIGGGHTS' check in rigtwin raises the S1 phi by 0.0010 over eight seeds (docs/performance.md,
+// "phi over insertion seeds"), the same size as the rolling-form difference (rolling_cdt.hpp).
 #include <cmath>
 
 #include "rigtwin/sim/contact/geometry.hpp"

@@ -1,9 +1,16 @@
 #pragma once
-// Constant directional torque rolling resistance, Eq. 10, as LIGGGHTS `rolling_friction cdt`
-// (peers/README): M_r = -mu_r (k_n xi) R* w_rel / |w_rel|, k_n xi the elastic Hertz force and
-// w_rel with its component along n removed. Eq. 10 writes R_i; LIGGGHTS (and the peer scene)
-// use R*, as here. Anti-chatter: the magnitude is limited so that this torque alone cannot
-// reverse w_rel within one step: |M_r| <= |w_rel| / (dt (1/I_i + 1/I_j)) (reference-physics.md).
+// Constant directional torque rolling resistance, Eq. 10, the model of LIGGGHTS
+// `rolling_friction cdt` (peers/README): M_r = -mu_r (k_n xi) R* w_rel / |w_rel|, k_n xi the
+// elastic Hertz force and w_rel with its component along n (the twist) removed. Eq. 10 writes
+// R_i; LIGGGHTS (and the peer scene) use R*, as here. Anti-chatter: the magnitude is limited so
+// that this torque alone cannot reverse w_rel within one step:
+// |M_r| <= |w_rel| / (dt (1/I_i + 1/I_j)) (reference-physics.md).
+// Two differences from LIGGGHTS' rolling_model_cdt.h, both deliberate: LIGGGHTS normalizes the
+// whole w_rel and then drops the torque's normal part, so a twisting contact gets less rolling
+// resistance (|w_t|/|w| of the full torque), and it has no limiter, so the torque chatters.
+// Together they make rigtwin's S1 bed 0.0010 looser in phi over eight seeds; the tangential
+// limit (mindlin_tangential.hpp) accounts for as much (docs/performance.md, "phi over
+// insertion seeds").
 #include <algorithm>
 #include <cmath>
 

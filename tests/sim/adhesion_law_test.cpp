@@ -112,6 +112,15 @@ TEST(VdwAdhesion, HamakerForceLawAndCutoff) {
   EXPECT_NEAR((hertz - normal_force(r)) / (2.0 * std::numbers::pi * cW * cRs), 1.0, 1e-9);
 }
 
+// The "adhesion" entry of the run's physics terms; a failure where the run has none.
+PhysicsTerm adhesion_term(const Simulation& inSim) {
+  for (const auto& t : inSim.physics_terms()) {
+    if (t.name == "adhesion") return t;
+  }
+  ADD_FAILURE() << "physics_terms() has no adhesion entry";
+  return {};
+}
+
 TEST(AutoAdhesion, SkipsWhenBondNumberIsSmallAndSaysSo) {
   MaterialProps m = test::peer_material();
   m.surface_energy_j_m2 = 1e-6;  // 300 um spheres: Bo ~ 1e-3
@@ -121,25 +130,17 @@ TEST(AutoAdhesion, SkipsWhenBondNumberIsSmallAndSaysSo) {
   ParticleStore s;
   s.add(test::sphere(1, {0, 0, 0}, {}));
   Simulation sim(cfg, std::move(s));
-  bool found = false;
-  for (const auto& t : sim.physics_terms()) {
-    if (t.name != "adhesion") continue;
-    found = true;
-    EXPECT_FALSE(t.active);
-    EXPECT_NE(t.reason.find("Bond number"), std::string::npos) << t.reason;
-  }
-  EXPECT_TRUE(found);
+  const PhysicsTerm skipped = adhesion_term(sim);
+  EXPECT_FALSE(skipped.active);
+  EXPECT_NE(skipped.reason.find("Bond number"), std::string::npos) << skipped.reason;
   // 30 um spheres with a real powder surface energy: adhesion matters (Bo >> 1).
   m.surface_energy_j_m2 = 0.1;
   cfg.materials = {m};
   ParticleStore s2;
   s2.add(test::sphere(1, {0, 0, 0}, {}, 15e-6));
   Simulation sim2(cfg, std::move(s2));
-  for (const auto& t : sim2.physics_terms()) {
-    if (t.name == "adhesion") {
-      EXPECT_TRUE(t.active) << t.reason;
-    }
-  }
+  const PhysicsTerm active = adhesion_term(sim2);
+  EXPECT_TRUE(active.active) << active.reason;
 }
 
 // A scene pays only for the physics it uses: adhesion requested by name, but w = 0 for every
@@ -153,8 +154,7 @@ TEST(AutoAdhesion, RequestedAdhesionWithZeroSurfaceEnergyIsCompiledOutAndSaysSo)
   base.model.tangential = TangentialModel::mindlin_history;
   base.model.rolling = RollingModel::cdt;
   base.gravity_m_s2 = {0, 0, -9.81};
-  add_cylinder_container(base, 2e-3, 0.0, std::nullopt);
-  base.wall_materials.front().surface_energy_j_m2 = 0.0;
+  add_cylinder_container(base, 2e-3, 0.0, std::nullopt);  // walls of bare_config's material, w = 0
   const ParticleStore bed = test::random_bed(300, 2e-3, 1.5e-3, 5);
   Simulation plain(base, bed);
   plain.step(6000);  // 12 ms: the bed has landed
@@ -163,16 +163,11 @@ TEST(AutoAdhesion, RequestedAdhesionWithZeroSurfaceEnergyIsCompiledOutAndSaysSo)
     EngineConfig cfg = base;
     cfg.model.adhesion = requested;
     Simulation sim(cfg, bed);
-    bool found = false;
-    for (const auto& t : sim.physics_terms()) {
-      if (t.name != "adhesion") continue;
-      found = true;
-      EXPECT_FALSE(t.active) << to_string(requested);
-      EXPECT_EQ(t.model, "none");
-      EXPECT_NE(t.reason.find("w = 0 J/m^2 for every pair"), std::string::npos) << t.reason;
-      EXPECT_NE(t.reason.find(std::string(to_string(requested))), std::string::npos) << t.reason;
-    }
-    EXPECT_TRUE(found);
+    const PhysicsTerm t = adhesion_term(sim);
+    EXPECT_FALSE(t.active) << to_string(requested);
+    EXPECT_EQ(t.model, "none");
+    EXPECT_NE(t.reason.find("w = 0 J/m^2 for every pair"), std::string::npos) << t.reason;
+    EXPECT_NE(t.reason.find(std::string(to_string(requested))), std::string::npos) << t.reason;
     sim.step(6000);
     ASSERT_EQ(sim.particles().size(), plain.particles().size());
     for (std::size_t i = 0; i < sim.particles().size(); ++i) {
@@ -187,12 +182,9 @@ TEST(AutoAdhesion, RequestedAdhesionWithZeroSurfaceEnergyIsCompiledOutAndSaysSo)
   pairs_only.model.adhesion = AdhesionModel::jkr;
   pairs_only.materials.front().surface_energy_j_m2 = 0.01;
   Simulation sticky(pairs_only, bed);
-  for (const auto& t : sticky.physics_terms()) {
-    if (t.name == "adhesion") {
-      EXPECT_TRUE(t.active) << t.reason;
-      EXPECT_EQ(t.model, "jkr");
-    }
-  }
+  const PhysicsTerm kept = adhesion_term(sticky);
+  EXPECT_TRUE(kept.active) << kept.reason;
+  EXPECT_EQ(kept.model, "jkr");
 }
 
 }  // namespace

@@ -53,11 +53,14 @@ if(RIGTWIN_FUZZ)
 endif()
 
 # Libraries, one per top-level folder; dependencies run one way:
-#   model  <-  sim, daq, db  <-  app
+#   model  <-  sim, daq, db  <-  record (daq + db), twin (sim + daq + db)  <-  report  <-  app
 add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(daq)
 add_subdirectory(db)
+add_subdirectory(record)
+add_subdirectory(twin)
+add_subdirectory(report)
 add_subdirectory(app)
 
 if(RIGTWIN_FUZZ)

@@ -42,11 +42,11 @@ build_and_test() {
 scripts/install-deps.sh
 CTEST_ARGS=("${@:2}")
 case "$which" in
-  asan) build_and_test asan asan rigtwin test_model test_daq test_db test_record test_app test_sim ;;
+  asan) build_and_test asan asan rigtwin test_model test_daq test_db test_record test_twin test_report test_app test_sim ;;
   asan-fast) build_and_test asan asan-fast test_model test_daq test_db test_record ;;
   tsan) build_and_test tsan tsan test_daq test_db test_record ;;
   all)
-    build_and_test asan asan rigtwin test_model test_daq test_db test_record test_app test_sim
+    build_and_test asan asan rigtwin test_model test_daq test_db test_record test_twin test_report test_app test_sim
     build_and_test tsan tsan test_daq test_db test_record
     ;;
   *) echo "usage: $0 [asan|asan-fast|tsan|all] [ctest arguments]" >&2; exit 2 ;;

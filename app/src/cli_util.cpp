@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/number_text.hpp"
 
 namespace rigtwin::app {
 
@@ -15,14 +16,9 @@ std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 double parse_number(std::string_view text, std::string_view flag) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
   while (!text.empty() && (text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
-  double value = 0.0;
-  const char* first = text.data();
-  const char* last = text.data() + text.size();
-  if (!text.empty() && *first == '+') ++first;
-  auto [ptr, ec] = std::from_chars(first, last, value);
-  if (text.empty() || ec != std::errc() || ptr != last) {
-    throw InputError(std::string(flag), "expected a number, got " + quoted(text));
-  }
+  const std::optional<double> parsed = model::parse_number(text);
+  if (!parsed) throw InputError(std::string(flag), "expected a number, got " + quoted(text));
+  const double value = *parsed;
   if (!std::isfinite(value)) {
     throw InputError(std::string(flag), "expected a finite number, got " + quoted(text));
   }

@@ -13,7 +13,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "daq_record.hpp"
+#include "rigtwin/record/recorder.hpp"
 #include "db_cli.hpp"
 #include "rigtwin/daq/log_format.hpp"
 #include "rigtwin/daq/virtual_rig.hpp"
@@ -33,7 +33,7 @@ struct DaqArgs {
 };
 
 void run_record(const DaqArgs& a) {
-  RecordOptions o;
+  record::RecordOptions o;
   o.source = a.source;
   o.db = a.db;
   o.log_out = a.log_out;
@@ -56,7 +56,8 @@ void run_record(const DaqArgs& a) {
     if (s > 86400) throw InputError("--lock-timeout-s", fmt::format("at most 86400 s, got {}", a.lock_timeout_s));
     o.busy_timeout_ms = static_cast<int>(std::lround(s * 1000));
   }
-  const RecordResult r = record_run(o);
+  record::RecordResult r;
+  with_db_errors([&] { r = record::record_run(o); }, {{o.db, "--db"}, {o.log_out, "--log-out"}});
   if (a.json) {
     print_json({{"run_id", r.run_id}, {"status", r.status}, {"samples", r.samples}, {"values", r.values},
                 {"bad_lines", r.bad_lines}, {"events", r.events}, {"stream_duration_s", r.stream_s},

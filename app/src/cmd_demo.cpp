@@ -10,26 +10,26 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
-#include "daq_record.hpp"
+#include "demo_lab.hpp"
+#include "rigtwin/record/recorder.hpp"
 #include "db_cli.hpp"
-#include "report_query.hpp"
+#include "rigtwin/report/page_file.hpp"
+#include "rigtwin/report/query.hpp"
+#include "rigtwin/twin/batch.hpp"
+#include "rigtwin/twin/vibration.hpp"
 #include "twin_cli.hpp"
-#include "twin_run.hpp"
-#include "twin_vibration.hpp"
+#include "version.hpp"
 #include "rigtwin/daq/vibration_estimate.hpp"
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/sensor_runs.hpp"
@@ -51,129 +51,6 @@ struct DemoArgs {
   int jobs = 2;
 };
 
-constexpr const char* cDemoRig = "demo-rig";
-
-// The demo's powder and container (illustrative, stated as such in the readings file).
-constexpr const char* cPowder = "demo-iron-30um";
-constexpr const char* cContainer = "demo-30mm";
-constexpr const char* cReadings = "experiments/demo-readings.csv";
-constexpr const char* cBundledLog = "logs/virtual-30hz.csv";
-
-// Demo assumption, not a calibration: the eccentric setting (percent) scales the amplitude.
-double demo_amplitude_m(double setting) { return setting * 0.75e-5; }  // 40 -> 0.30 mm, 70 -> 0.525 mm
-
-fs::path find_examples(const std::string& given) {
-  std::vector<fs::path> candidates;
-  if (!given.empty()) candidates.emplace_back(given);
-  candidates.emplace_back("examples");
-  candidates.emplace_back(fs::path(RIGTWIN_SOURCE_DIR) / "examples");
-  for (const auto& c : candidates) {
-    if (fs::exists(c / cReadings)) return c;
-  }
-  throw InputError("--examples", fmt::format("cannot find {} under ./examples or {}/examples; pass --examples DIR",
-                                             cReadings, RIGTWIN_SOURCE_DIR));
-}
-
-struct Reading {
-  std::string label;
-  double setting = 0, inverter_hz = 0, duration_s = 0, mass_g = 0;
-  std::vector<double> before_mm, after_mm;
-};
-
-std::vector<Reading> load_readings(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot open the demo readings");
-  std::vector<Reading> rows;
-  std::string line;
-  int line_no = 0;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#') continue;
-    if (!header_seen) { header_seen = true; continue; }
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    const std::string where = fmt::format("{}:{}", file.string(), line_no);
-    if (f.size() != 25) throw InputError(where, fmt::format("expected 25 fields, got {}", f.size()));
-    Reading r;
-    r.label = f[0];
-    r.setting = parse_number(f[1], where + " eccentric_setting");
-    r.inverter_hz = parse_number(f[2], where + " inverter_hz");
-    r.duration_s = parse_number(f[3], where + " duration_s");
-    r.mass_g = parse_number(f[4], where + " mass_g");
-    for (int i = 0; i < 10; ++i) r.before_mm.push_back(parse_number(f[5 + i], where + " before"));
-    for (int i = 0; i < 10; ++i) r.after_mm.push_back(parse_number(f[15 + i], where + " after"));
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
-
-std::string demo_note(const std::string& label) { return "demo:" + label; }
-
-// Step 2-3: rig, powder, container, experiments. Returns label -> experiment id.
-std::map<std::string, std::int64_t> enter_experiments(db::Connection& conn, const std::vector<Reading>& readings,
-                                                      int& added) {
-  db::ensure_default_rig(conn);
-  if (!db::find_rig(conn, cDemoRig)) {
-    // The paper's rig with the demo's eccentric calibration (setting -> amplitude, an
-    // assumption stated in demo_amplitude_m), so the report can group experiments by amplitude.
-    db::Rig rig = *db::find_rig(conn, "yang2020");
-    rig.name = cDemoRig;
-    rig.note = "the paper's rig with an ASSUMED demo eccentric calibration (A = 7.5 um per setting unit on x and z)";
-    rig.calibration.clear();
-    for (const double setting : {40.0, 70.0}) {
-      for (const char axis : {'x', 'y', 'z'})
-        rig.calibration.push_back({axis, setting, axis == 'y' ? 0.0 : demo_amplitude_m(setting), 0.1});
-    }
-    db::add_rig(conn, rig);
-  }
-  if (!db::find_powder(conn, cPowder)) {
-    db::Powder p;
-    p.name = cPowder;
-    p.material_key = "iron";
-    p.particle_density_kg_m3 = 7870.0;
-    p.psd_kind = db::PsdKind::gaussian;
-    p.psd_mean_m = 30e-6;  // the paper's iron powder, d50 = 30 um (Section 2.2)
-    p.psd_std_m = 6e-6;    // "variance 0.2" read as sigma = 0.2 * mean (Section 4.1)
-    p.note = "demo powder: iron, Gaussian d = 30 +- 6 um";
-    db::add_powder(conn, p);
-  }
-  if (!db::find_container(conn, cContainer)) {
-    db::Container c;
-    c.name = cContainer;
-    c.inner_diameter_m = 30e-3;
-    c.height_m = 300e-3;  // the paper's 300 mm organic-glass container (Section 2.2)
-    c.diameter_tolerance_m = 0.05e-3;
-    c.note = "demo container: 30 mm inner diameter (assumed; the paper gives only the height)";
-    db::add_container(conn, c);
-  }
-  std::map<std::string, std::int64_t> ids;
-  for (const auto& e : db::list_experiments(conn)) {
-    if (e.note.rfind("demo:", 0) == 0) ids[e.note.substr(5)] = e.id;
-  }
-  for (const auto& r : readings) {
-    if (ids.count(r.label) != 0) continue;
-    db::ExperimentInput in;
-    in.rig = cDemoRig;
-    in.powder = cPowder;
-    in.container = cContainer;
-    in.powder_mass_kg = r.mass_g * 1e-3;
-    in.balance_resolution_kg = 1e-5;
-    // 2-D vibration, horizontal x and vertical z at the same inverter frequency (Section 2.3).
-    in.inverter_frequency_hz = {r.inverter_hz, 0.0, r.inverter_hz};
-    in.eccentric_setting = {r.setting, 0.0, r.setting};
-    in.vibration_duration_s = r.duration_s;
-    in.operator_name = "rigtwin demo";
-    in.note = demo_note(r.label);
-    for (double h : r.before_mm) in.heights_before_m.push_back(h * 1e-3);
-    for (double h : r.after_mm) in.heights_after_m.push_back(h * 1e-3);
-    ids[r.label] = db::add_experiment(conn, in);
-    ++added;
-  }
-  return ids;
-}
-
 struct ChannelFit {
   std::string channel;
   daq::SineFitResult fit;
@@ -181,17 +58,11 @@ struct ChannelFit {
 
 std::vector<ChannelFit> analyse_run(db::Connection& conn, std::int64_t run_id) {
   const db::SensorRunData run = db::load_sensor_run(conn, run_id);
-  const std::size_t nc = run.info.channels.size();
-  std::vector<double> t(run.ticks.size());
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    t[i] = static_cast<double>(run.ticks[i] - run.ticks.front()) * run.info.tick_resolution_s;
-  }
+  const std::vector<double> t = run.times_s();
   std::vector<ChannelFit> fits;
-  std::vector<double> y(t.size());
-  for (std::size_t c = 0; c < nc; ++c) {
-    for (std::size_t i = 0; i < t.size(); ++i) y[i] = run.values_m[i * nc + c];
+  for (std::size_t c = 0; c < run.info.channels.size(); ++c) {
     try {
-      fits.push_back({run.info.channels[c], daq::estimate_vibration(t, y).fit});
+      fits.push_back({run.info.channels[c], daq::estimate_vibration(t, run.channel_values_m(c)).fit});
     } catch (const InputError& e) {
       spdlog::warn("run {} channel {}: {}", run_id, run.info.channels[c], e.what());
     }
@@ -215,72 +86,47 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
   size.particles = 600;
   size.cycles = 3.0;
   size.max_vibration_s = 0.15;
-  const TwinOptions o = make_twin_options(size);
+  const twin::TwinOptions o = make_twin_options(size);
   const auto wall0 = std::chrono::steady_clock::now();
-  const TwinContext ctx = make_twin_context(db_file.string(), 1);
-  db::Powder powder;
-  db::Container container;
-  TwinBed bed_plan;
-  std::vector<TwinRunRequest> requests;
+  const twin::TwinContext ctx = make_twin_context(db_file.string(), 1);
+  twin::TwinBed bed_plan;
+  twin::SettledBedHandle bed;
+  std::vector<twin::TwinRunOutcome> outcomes;
   with_db_errors([&] {
     auto conn = open_db_for_read(db_file.string());
-    powder = *db::find_powder(conn, cPowder);
-    container = *db::find_container(conn, cContainer);
-    bed_plan = plan_shared_bed(conn, ctx, powder, container, o);
+    const db::Powder powder = *db::find_powder(conn, demo::cPowder);
+    const db::Container container = *db::find_container(conn, demo::cContainer);
+    bed_plan = twin::plan_shared_bed(conn, ctx, powder, container, o);
+    std::vector<twin::TwinRunRequest> requests;
     for (const auto& p : plan) {
       const std::int64_t id = ids.at(p.label);
       if (run_of_experiment.count(id) == 0) continue;
-      TwinRunRequest q;
+      twin::TwinRunRequest q;
       q.kind = db::SimulationKind::twin;
       q.experiment_id = id;
       q.powder_id = powder.id;
       q.container_id = container.id;
-      q.axes = measured_vibration(conn, db::get_experiment(conn, id)).twin_axes();
+      q.axes = twin::measured_vibration(conn, db::get_experiment(conn, id)).twin_axes();
       requests.push_back(q);
     }
-  });
-  for (const double a_mm : {0.3, 0.525}) {
-    for (const double f : {15.0, 30.0}) {
-      TwinRunRequest q;
-      q.kind = db::SimulationKind::sweep;
-      q.powder_id = powder.id;
-      q.container_id = container.id;
-      q.series_name = "demo sweep";
-      q.axes = {{'x', a_mm * 1e-3, f, 0.0}, {'z', a_mm * 1e-3, f, 0.0}};
-      requests.push_back(q);
-    }
-  }
-  const SettledBedHandle bed = ensure_settled_bed(ctx, powder, container, bed_plan, o);
-  std::vector<TwinRunOutcome> outcomes(requests.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr error;
-  ProgressLine line("demo twins");
-  std::vector<double> frac(requests.size(), 0.0);
-  auto worker = [&] {
-    for (std::size_t k = next++; k < requests.size(); k = next++) {
-      try {
-        outcomes[k] = run_twin(ctx, bed, o, requests[k], [&](double f, double) {
-          const std::lock_guard lock(mutex);
-          frac[k] = f;
-          double sum = 0.0;
-          for (const double x : frac) sum += x;
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-          line.update(sum / static_cast<double>(frac.size()), el);
-        });
-        const std::lock_guard lock(mutex);
-        frac[k] = 1.0;
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
-        next = requests.size();
+    for (const double a_mm : {0.3, 0.525}) {
+      for (const double f : {15.0, 30.0}) {
+        twin::TwinRunRequest q;
+        q.kind = db::SimulationKind::sweep;
+        q.powder_id = powder.id;
+        q.container_id = container.id;
+        q.series_name = "demo sweep";
+        q.axes = {{'x', a_mm * 1e-3, f, 0.0}, {'z', a_mm * 1e-3, f, 0.0}};
+        requests.push_back(q);
       }
     }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+    bed = twin::ensure_settled_bed(conn, ctx, powder, container, bed_plan, o);
+    ProgressLine line("demo twins");
+    twin::BatchOptions batch;
+    batch.jobs = jobs;
+    batch.on_progress = [&](const twin::BatchProgress& p) { line.update(p.fraction, p.elapsed_s); };
+    outcomes = twin::run_batch(conn, ctx, bed, o, requests, batch);
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   int ran = 0;
   for (const auto& o2 : outcomes) ran += o2.reused ? 0 : 1;
@@ -311,7 +157,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
 }
 
 void run_demo(const DemoArgs& a) {
-  const fs::path examples = find_examples(a.examples);
+  const fs::path examples = demo::find_examples(a.examples);
   fs::create_directories(a.dir);
   const fs::path db_file = fs::path(a.dir) / "rigtwin-demo.db";
   nlohmann::json out;
@@ -329,16 +175,16 @@ void run_demo(const DemoArgs& a) {
                   {"amplitude_mm", 0.3}, {"vibration_intensity", gamma}};
 
   // 2-3. Experiments with their Eq. 8 densities.
-  const auto readings = load_readings(examples / cReadings);
+  const auto readings = demo::load_readings(examples / demo::cReadings);
   int added = 0;
   std::map<std::string, std::int64_t> ids;
   with_db_errors([&] {
     auto conn = open_db_for_write(db_file.string());
-    ids = enter_experiments(conn, readings, added);
+    ids = demo::enter_experiments(conn, readings, added);
   });
   text << fmt::format("2. Database {}: rig '{}' (the paper's, with the demo's eccentric calibration), powder '{}', "
-                      "container '{}'\n", db_file.string(), cDemoRig, cPowder,
-                      cContainer);
+                      "container '{}'\n", db_file.string(), demo::cRig, demo::cPowder,
+                      demo::cContainer);
   text << fmt::format("3. Experiments: {} demo readings, {} added now ({} already there)\n", readings.size(), added,
                       readings.size() - static_cast<std::size_t>(added));
 
@@ -346,14 +192,14 @@ void run_demo(const DemoArgs& a) {
   std::vector<DemoPlan> plan;
   for (const auto& r : readings) {
     if (r.label != "ecc40-15hz" && r.label != "ecc40-25hz" && r.label != "ecc70-20hz") continue;
-    const double a_mm = demo_amplitude_m(r.setting) * 1e3;
+    const double a_mm = demo::amplitude_m(r.setting) * 1e3;
     plan.push_back({r.label, fmt::format("virtual:?channels=top.x,top.z&fx={0}&fz={0}&ax_mm={1:.6g}&az_mm={1:.6g}"
                                          "&noise_mm=0.002&rate_hz=2000&duration_s={2}&ramp_up_s=0.3&seed=7",
                                          r.inverter_hz, a_mm, a.record_s)});
   }
   std::map<std::int64_t, std::int64_t> run_of_experiment;
   std::int64_t replay_run = 0;
-  const std::string replay_uri = "replay:" + (examples / cBundledLog).string() + "?speed=max";
+  const std::string replay_uri = "replay:" + (examples / demo::cBundledLog).string() + "?speed=max";
   with_db_errors([&] {
     auto conn = open_db_for_read(db_file.string());
     for (const auto& s : db::list_sensor_runs(conn)) {
@@ -364,12 +210,13 @@ void run_demo(const DemoArgs& a) {
   });
   int recorded = 0;
   auto record = [&](const std::string& uri, std::optional<std::int64_t> experiment) {
-    RecordOptions o;
+    record::RecordOptions o;
     o.source = uri;
     o.db = db_file.string();
     o.experiment_id = experiment;
     o.quiet = true;
-    const RecordResult r = record_run(o);
+    record::RecordResult r;
+    with_db_errors([&] { r = record::record_run(o); }, {{o.db, "--dir"}});
     if (r.status != "complete") throw std::runtime_error(fmt::format("recording {} ended {}", uri, r.status));
     ++recorded;
     return r.run_id;
@@ -378,7 +225,7 @@ void run_demo(const DemoArgs& a) {
     const std::int64_t exp_id = ids.at(p.label);
     if (run_of_experiment.count(exp_id) == 0) run_of_experiment[exp_id] = record(p.uri, exp_id);
   }
-  if (replay_run == 0 && fs::exists(examples / cBundledLog)) replay_run = record(replay_uri, std::nullopt);
+  if (replay_run == 0 && fs::exists(examples / demo::cBundledLog)) replay_run = record(replay_uri, std::nullopt);
   text << fmt::format("4. Sensor runs: {} recorded now (virtual rig at 3 settings, bundled log replayed)\n", recorded);
 
   // 5. Vibration analysis of each run, and the motor model's prediction beside it.
@@ -428,7 +275,12 @@ void run_demo(const DemoArgs& a) {
   });
   if (a.twin) run_demo_twins(db_file, plan, ids, run_of_experiment, a.jobs, text, out);
   const fs::path report = fs::path(a.dir) / "report.html";
-  write_report_file(db_file.string(), ReportSelection{}, report.string());
+  with_db_errors([&] {
+    auto conn = open_db_for_read(db_file.string());
+    const report::ReportData data =
+        report::load_report_data(conn, {db_file.string(), code_version()}, report::ReportSelection{});
+    report::write_report_file(data, report);
+  }, {{report.string(), "--dir"}});
   text << fmt::format("9. Report: {} (open it in a browser; inline SVG, no network)\n", report.string());
   out["report"] = report.string();
   text << fmt::format("Everything is in {} (inspect with `rigtwin experiment list --db {}`, `rigtwin twin list --db "

@@ -94,7 +94,7 @@ nlohmann::ordered_json to_json(const db::Experiment& e) {
     j[std::string("eccentric_setting_") + cAxes[a]] = e.eccentric_setting[a];
   }
   j["vibration_duration_s"] = e.vibration_duration_s;
-  j["carrying_table"] = std::string(db::to_string(e.table));
+  j["carrying_table"] = std::string(model::to_string(e.table));
   j["operator"] = e.operator_name;
   j["note"] = e.note;
   auto& phases = j["phases"] = nlohmann::ordered_json::array();
@@ -117,7 +117,7 @@ nlohmann::ordered_json to_json(const db::Experiment& e) {
 void print_text(const db::Experiment& e) {
   std::cout << fmt::format("experiment {}  ({} UTC)\n", e.id, e.created_at);
   std::cout << fmt::format("  rig {}, table {}, powder {}, container {} (D = {:.6g} mm)\n", e.rig_name,
-                           db::to_string(e.table), e.powder_name, e.container_name, e.container_diameter_m * 1e3);
+                           model::to_string(e.table), e.powder_name, e.container_name, e.container_diameter_m * 1e3);
   std::cout << fmt::format("  mass {:.6g} g (balance {:.6g} g), particle density {:.6g} kg/m^3\n", e.powder_mass_kg * 1e3,
                            e.balance_resolution_kg * 1e3, e.particle_density_kg_m3);
   std::cout << fmt::format("  inverter x/y/z {}/{}/{} Hz, eccentric x/y/z {}/{}/{}, vibrated {} s\n",

@@ -12,8 +12,10 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "db_cli.hpp"
-#include "report_html.hpp"
-#include "report_query.hpp"
+#include "rigtwin/report/html.hpp"
+#include "rigtwin/report/page_file.hpp"
+#include "rigtwin/report/query.hpp"
+#include "version.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::app {
@@ -26,24 +28,10 @@ struct ReportArgs {
 
 }  // namespace
 
-void write_report_file(const std::string& db_file, const ReportSelection& sel, const std::string& out_file) {
-  const report::ReportData data = load_report_data(db_file, sel);
-  const std::filesystem::path out(out_file);
-  const std::filesystem::path tmp = out.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw InputError("--out", fmt::format("cannot write {}", out_file));
-    report::write_report_html(data, f);
-    f.flush();
-    if (!f) throw InputError("--out", fmt::format("write to {} failed (disk full?)", out_file));
-  }
-  std::filesystem::rename(tmp, out);  // a reader never sees half a page
-}
-
 namespace {
 
 void run_report(const ReportArgs& a) {
-  ReportSelection sel;
+  report::ReportSelection sel;
   if (!a.experiments.empty() && !a.series.empty()) throw InputError("--series", "give --experiments or --series, not both");
   const std::vector<double> ids = a.experiments.empty() ? std::vector<double>{}
                                                         : parse_number_list(a.experiments, "--experiments");
@@ -53,7 +41,11 @@ void run_report(const ReportArgs& a) {
     sel.experiment_ids.push_back(static_cast<std::int64_t>(id));
   }
   sel.series_name = a.series;
-  write_report_file(a.db, sel, a.out);
+  with_db_errors([&] {
+    auto conn = open_db_for_read(a.db);
+    const report::ReportData data = report::load_report_data(conn, {a.db, code_version()}, sel);
+    report::write_report_file(data, a.out);
+  }, {{"experiments", "--experiments"}, {"series", "--series"}, {a.out, "--out"}});
   const auto bytes = std::filesystem::file_size(a.out);
   if (a.json) {
     print_json({{"out", a.out}, {"bytes", bytes}, {"db", a.db}});

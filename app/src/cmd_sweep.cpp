@@ -6,12 +6,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <atomic>
-#include <chrono>
-#include <exception>
+#include <cmath>
 #include <iostream>
-#include <mutex>
-#include <thread>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -19,7 +15,7 @@
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/kinematics.hpp"
 #include "twin_cli.hpp"
-#include "twin_run.hpp"
+#include "rigtwin/twin/batch.hpp"
 
 namespace rigtwin::app {
 namespace {
@@ -34,15 +30,12 @@ struct SweepArgs {
 
 struct Point {
   double amplitude_m = 0.0, frequency_hz = 0.0;
-  TwinRunRequest request;
-  std::string hash;
-  TwinRunOutcome outcome;
-  bool done = false;
+  twin::TwinRunOutcome outcome;
 };
 
 // The bed the sweep vibrates: the shared bed of the powder in the container, unless both
 // --fill-height-mm and --initial-density are given.
-std::optional<std::pair<double, double>> explicit_fill(const SweepArgs& a) {
+std::optional<twin::BedFill> explicit_fill(const SweepArgs& a) {
   if (a.fill_height_mm.empty() && a.initial_density.empty()) return std::nullopt;
   if (a.fill_height_mm.empty() || a.initial_density.empty())
     throw InputError(a.fill_height_mm.empty() ? "--fill-height-mm" : "--initial-density",
@@ -50,7 +43,7 @@ std::optional<std::pair<double, double>> explicit_fill(const SweepArgs& a) {
   const double h = require_positive(parse_number(a.fill_height_mm, "--fill-height-mm"), "--fill-height-mm") * 1e-3;
   const double rho = require_positive(parse_number(a.initial_density, "--initial-density"), "--initial-density");
   if (rho >= 0.75) throw InputError("--initial-density", "must be a packing fraction < 0.75");
-  return std::make_pair(h, rho);
+  return twin::BedFill{h, rho};
 }
 
 void run_sweep(const SweepArgs& a) {
@@ -66,102 +59,68 @@ void run_sweep(const SweepArgs& a) {
     if (axes.find(c) == std::string::npos) axes += c;
   }
   if (axes.empty()) throw InputError("--axes", "give at least one axis");
-  const TwinOptions o = make_twin_options(a.size);
-  const TwinContext ctx = make_twin_context(a.db, 1);
+  const twin::TwinOptions o = make_twin_options(a.size);
+  const twin::TwinContext ctx = make_twin_context(a.db, 1);
+  FlagNames flags = twin_flag_names();
+  flags.emplace_back("fill", "--fill-height-mm");
   db::Powder powder;
   db::Container container;
-  TwinBed plan;
+  std::string series;
+  std::vector<Point> points;
+  std::vector<twin::TwinRunOutcome> outcomes;
+  twin::SettledBedHandle bed;
   with_db_errors([&] {
-    auto conn = open_db_for_read(a.db);
+    auto conn = open_db_for_read(a.db);  // writable where the file allows
     const auto p = db::find_powder(conn, a.powder);
     if (!p) throw InputError("--powder", fmt::format("powder '{}' not found (see `rigtwin powder list`)", a.powder));
     const auto c = db::find_container(conn, a.container);
     if (!c) throw InputError("--container", fmt::format("container '{}' not found (see `rigtwin container list`)", a.container));
     powder = *p;
     container = *c;
-    plan = plan_shared_bed(conn, ctx, powder, container, o, explicit_fill(a));
-  });
-  const std::string series = a.name.empty() ? fmt::format("sweep {} in {}", powder.name, container.name) : a.name;
-  const SettledBedHandle bed = ensure_settled_bed(ctx, powder, container, plan, o);
+    const twin::TwinBed plan = twin::plan_shared_bed(conn, ctx, powder, container, o, explicit_fill(a));
+    series = a.name.empty() ? fmt::format("sweep {} in {}", powder.name, container.name) : a.name;
+    bed = twin::ensure_settled_bed(conn, ctx, powder, container, plan, o);
 
-  std::vector<Point> points;
-  for (const double am : amps_mm) {
-    for (const double f : freqs) {
-      Point pt;
-      pt.amplitude_m = am * 1e-3;
-      pt.frequency_hz = f;
-      pt.request.kind = db::SimulationKind::sweep;
-      pt.request.powder_id = powder.id;
-      pt.request.container_id = container.id;
-      pt.request.series_name = series;
-      for (const char ax : axes) pt.request.axes.push_back({ax, pt.amplitude_m, f, 0.0});
-      pt.hash = twin_run_hash(ctx, bed, o, pt.request);
-      points.push_back(std::move(pt));
+    std::vector<twin::TwinRunRequest> requests;
+    for (const double am : amps_mm) {
+      for (const double f : freqs) {
+        Point pt;
+        pt.amplitude_m = am * 1e-3;
+        pt.frequency_hz = f;
+        twin::TwinRunRequest q;
+        q.kind = db::SimulationKind::sweep;
+        q.powder_id = powder.id;
+        q.container_id = container.id;
+        q.series_name = series;
+        for (const char ax : axes) q.axes.push_back({ax, pt.amplitude_m, f, 0.0});
+        requests.push_back(std::move(q));
+        points.push_back(pt);
+      }
     }
-  }
+    ProgressLine line(fmt::format("sweep '{}'", series));
+    twin::BatchOptions batch;
+    batch.jobs = a.jobs;
+    bool announced = false;
+    batch.on_progress = [&](const twin::BatchProgress& progress) {
+      if (!announced) {
+        announced = true;
+        spdlog::info("sweep '{}': {} points, {} already stored, {} to run on {} job(s)", series, progress.total, progress.stored,
+                     progress.total - progress.stored, a.jobs);
+      }
+      line.update(progress.fraction, progress.elapsed_s, fmt::format("{}/{} points done", progress.stored + progress.finished, progress.total));
+    };
+    batch.on_stored = [&](std::size_t i, const twin::TwinRunOutcome& out) {
+      spdlog::info("sweep point A {:.3f} mm, f {:.1f} Hz: simulation {}, bulk (Eq. 8) {:.4f}",
+                   points[i].amplitude_m * 1e3, points[i].frequency_hz, out.simulation_id,
+                   out.record.result("packing_density_bulk_eq8").value_or(std::nan("")));
+    };
+    outcomes = twin::run_batch(conn, ctx, bed, o, requests, batch);
+  }, flags);
   std::size_t skipped = 0;
-  with_db_errors([&] {
-    auto conn = open_db_for_read(a.db);
-    for (Point& pt : points) {
-      if (const auto id = db::find_simulation_by_hash(conn, pt.hash)) {
-        pt.outcome = {*id, true, db::get_simulation(conn, *id, false)};
-        pt.done = true;
-        ++skipped;
-      }
-    }
-  });
-  const std::size_t todo = points.size() - skipped;
-  spdlog::info("sweep '{}': {} points, {} already stored, {} to run on {} job(s)", series, points.size(), skipped, todo,
-               a.jobs);
-
-  std::vector<std::size_t> queue;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if (!points[i].done) queue.push_back(i);
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::vector<double> fraction(points.size(), 0.0);
-  std::exception_ptr first_error;
-  ProgressLine line(fmt::format("sweep '{}'", series));
-  const auto wall0 = std::chrono::steady_clock::now();
-  auto report = [&] {
-    double sum = 0.0;
-    std::size_t finished = 0;
-    for (const std::size_t i : queue) {
-      sum += fraction[i];
-      finished += fraction[i] >= 1.0 ? 1 : 0;
-    }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    line.update(queue.empty() ? 1.0 : sum / static_cast<double>(queue.size()), elapsed,
-                fmt::format("{}/{} points done", finished + skipped, points.size()));
-  };
-  auto worker = [&] {
-    for (std::size_t k = next++; k < queue.size(); k = next++) {
-      Point& pt = points[queue[k]];
-      try {
-        pt.outcome = run_twin(ctx, bed, o, pt.request, [&](double f, double) {
-          const std::lock_guard lock(mutex);
-          fraction[queue[k]] = std::min(f, 0.999);
-          report();
-        });
-        const std::lock_guard lock(mutex);
-        fraction[queue[k]] = 1.0;
-        pt.done = true;
-        spdlog::info("sweep point A {:.3f} mm, f {:.1f} Hz: simulation {}, bulk (Eq. 8) {:.4f}", pt.amplitude_m * 1e3,
-                     pt.frequency_hz, pt.outcome.simulation_id,
-                     pt.outcome.record.result("packing_density_bulk_eq8").value_or(std::nan("")));
-        report();
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!first_error) first_error = std::current_exception();
-        next = queue.size();  // stop handing out points; finished ones stay stored
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const int jobs = std::max(1, std::min<int>(a.jobs, static_cast<int>(std::max<std::size_t>(1, queue.size()))));
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (first_error) std::rethrow_exception(first_error);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].outcome = outcomes[i];
+    skipped += outcomes[i].reused ? 1 : 0;
+  }
 
   if (a.json) {
     nlohmann::json j{{"series_name", series}, {"powder", powder.name}, {"container", container.name},

@@ -71,15 +71,8 @@ AnalysisInput load_analysis_run(const std::string& db_file, std::int64_t run_id)
   in.channels = run.info.channels;
   in.experiment_id = run.info.experiment_id;
   in.bad_lines = run.quarantined;
-  const std::size_t w = in.channels.size();
-  in.values_m.assign(w, {});
-  in.t_s.reserve(run.ticks.size());
-  for (auto& col : in.values_m) col.reserve(run.ticks.size());
-  for (std::size_t r = 0; r < run.ticks.size(); ++r) {
-    // Integer ticks x resolution: the stored clock never drifts (sensor_runs.hpp).
-    in.t_s.push_back(static_cast<double>(run.ticks[r]) * run.info.tick_resolution_s);
-    for (std::size_t c = 0; c < w; ++c) in.values_m[c].push_back(run.values_m[r * w + c]);
-  }
+  in.t_s = run.times_s();
+  for (std::size_t c = 0; c < in.channels.size(); ++c) in.values_m.push_back(run.channel_values_m(c));
   if (in.t_s.empty()) throw InputError("--run", fmt::format("sensor run {} holds no samples", run_id));
   if (run.status != db::RunStatus::complete) {
     spdlog::warn("sensor run {} is {}; analysing the samples it holds", run_id, db::to_string(run.status));

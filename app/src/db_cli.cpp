@@ -35,9 +35,17 @@ db::Connection open_db_for_read(const std::string& file) {
   }
 }
 
-void with_db_errors(const std::function<void()>& body) {
+void with_db_errors(const std::function<void()>& body, const FlagNames& flags) {
   try {
     body();
+  } catch (const InputError& e) {
+    for (const auto& [where, flag] : flags) {
+      if (e.where() != where) continue;
+      const std::string what = e.what();
+      const std::string prefix = where + ": ";
+      throw InputError(flag, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+    }
+    throw;
   } catch (const db::Error& e) {
     switch (e.primary_code()) {
       case SQLITE_CANTOPEN:

@@ -4,6 +4,8 @@
 // schema) become rigtwin::InputError("--db", ...) so main() prints one line and exits 2.
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "rigtwin/db/sqlite.hpp"
 
@@ -17,7 +19,12 @@ inline constexpr const char* cDefaultDbFile = "rigtwin.db";
 /// The file must exist; opened writable when possible (so an old schema is migrated), else
 /// read-only (list, show, export on a write-protected file).
 [[nodiscard]] db::Connection open_db_for_read(const std::string& file);
-/// Runs `body`, turning user-fixable db::Error into InputError("--db", what).
-void with_db_errors(const std::function<void()>& body);
+/// A library's name for what an error is about (its InputError::where(): "experiment", a file
+/// path ...) and the flag that gave it on this command ("--experiment", "--out").
+using FlagNames = std::vector<std::pair<std::string, std::string>>;
+
+/// Runs `body`, turning user-fixable db::Error into InputError("--db", what), and an InputError
+/// whose where() is listed in `flags` into the same message under the flag's name.
+void with_db_errors(const std::function<void()>& body, const FlagNames& flags = {});
 
 }  // namespace rigtwin::app

@@ -1,14 +1,17 @@
 #pragma once
 // Flags shared by `twin run`, `sweep` and `demo` (the twin's size, length and time step), the
-// stderr progress line with its estimate of time left, and the JSON of a stored run.
+// twin library's error subjects as those flags, the stderr progress line with its estimate of
+// time left, and the JSON of a stored run.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "db_cli.hpp"
 #include "rigtwin/db/simulations.hpp"
-#include "twin_scene.hpp"
+#include "rigtwin/twin/context.hpp"
+#include "rigtwin/twin/scene.hpp"
 
 namespace rigtwin::app {
 
@@ -23,7 +26,11 @@ struct TwinCliArgs {
 
 void add_twin_size_options(CLI::App* cmd, TwinCliArgs& args);
 /// Validates the flags and loads --scene BASE (InputError("--scene", ...) when it cannot be used).
-[[nodiscard]] TwinOptions make_twin_options(const TwinCliArgs& args);
+[[nodiscard]] twin::TwinOptions make_twin_options(const TwinCliArgs& args);
+/// The database's folder, this executable's code version, `threads` per DEM run.
+[[nodiscard]] twin::TwinContext make_twin_context(const std::string& db_file, int threads);
+/// The twin library's error subjects (twin/error.hpp) as the flags of `twin run` and `sweep`.
+[[nodiscard]] FlagNames twin_flag_names();
 
 /// Rate-limited progress on stderr (spdlog info): "<what>: 42 % ... ~12 s left".
 class ProgressLine {

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "rigtwin/model/number_text.hpp"
 #include "rigtwin/daq/log_format.hpp"
 #include "rigtwin/model/error.hpp"
 
@@ -31,15 +32,7 @@ void split_fields(std::string_view inLine, char inSeparator, std::vector<std::st
   }
 }
 
-std::optional<double> parse_double(std::string_view inText) noexcept {
-  if (!inText.empty() && inText.front() == '+') inText.remove_prefix(1);  // from_chars rejects '+'
-  if (inText.empty()) return std::nullopt;
-  double value = 0.0;
-  const auto* end = inText.data() + inText.size();
-  const auto [ptr, ec] = std::from_chars(inText.data(), end, value);
-  if (ec != std::errc{} || ptr != end) return std::nullopt;
-  return value;
-}
+std::optional<double> parse_double(std::string_view inText) noexcept { return model::parse_number(inText); }
 
 std::optional<std::string> LogMetadata::get(std::string_view key) const {
   for (const auto& [k, v] : entries) {

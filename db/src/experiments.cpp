@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "rigtwin/db/schema.hpp"
+#include "csv_cell.hpp"
 #include "validate.hpp"
 
 namespace rigtwin::db {
@@ -55,15 +56,7 @@ model::DensityResult phase_density(const ExperimentInput& in, const Powder& powd
   }
 }
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) {
-    if (c == '"') q += '"';
-    q += c;
-  }
-  return q + '"';
-}
+using detail::csv_text;
 
 std::vector<std::int64_t> all_ids(Connection& db) {
   std::vector<std::int64_t> ids;
@@ -74,19 +67,8 @@ std::vector<std::int64_t> all_ids(Connection& db) {
 
 }  // namespace
 
-std::string_view to_string(CarryingTable table) noexcept {
-  switch (table) {
-    case CarryingTable::top: return "top";
-    case CarryingTable::middle: return "middle";
-    case CarryingTable::bottom: return "bottom";
-  }
-  return "top";
-}
-
 CarryingTable carrying_table_from_string(std::string_view text) {
-  if (text == "top") return CarryingTable::top;
-  if (text == "middle") return CarryingTable::middle;
-  if (text == "bottom") return CarryingTable::bottom;
+  if (const std::optional<model::Table> t = model::parse_table(text)) return *t;
   throw InputError("--table", "expected top|middle|bottom, got '" + std::string(text) + "'");
 }
 
@@ -130,7 +112,7 @@ std::int64_t add_experiment(Connection& db, const ExperimentInput& in) {
     st.bind(6 + a, in.inverter_frequency_hz[static_cast<std::size_t>(a)]);
     st.bind(9 + a, in.eccentric_setting[static_cast<std::size_t>(a)]);
   }
-  st.bind(12, in.vibration_duration_s).bind(13, to_string(in.table)).bind(14, in.operator_name)
+  st.bind(12, in.vibration_duration_s).bind(13, model::to_string(in.table)).bind(14, in.operator_name)
       .bind(15, in.note).bind(16, utc_now_iso8601());
   st.run();
   const std::int64_t id = db.last_insert_rowid();
@@ -236,17 +218,17 @@ void export_experiments_csv(Connection& db, std::ostream& out, const std::vector
     for (const auto& p : e.phases) {
       std::string heights;
       for (double v : p.heights_m) heights += (heights.empty() ? "" : ";") + fmt_num(v);
-      out << e.id << ',' << e.created_at << ',' << csv_field(e.rig_name) << ',' << csv_field(e.powder_name) << ','
-          << csv_field(e.container_name) << ',' << fmt_num(e.powder_mass_kg) << ','
+      out << e.id << ',' << e.created_at << ',' << csv_text(e.rig_name) << ',' << csv_text(e.powder_name) << ','
+          << csv_text(e.container_name) << ',' << fmt_num(e.powder_mass_kg) << ','
           << fmt_num(e.balance_resolution_kg) << ',' << fmt_num(e.particle_density_kg_m3) << ','
           << fmt_num(e.container_diameter_m);
       for (double f : e.inverter_frequency_hz) out << ',' << fmt_num(f);
       for (double s : e.eccentric_setting) out << ',' << fmt_num(s);
-      out << ',' << fmt_num(e.vibration_duration_s) << ',' << to_string(e.table) << ',' << csv_field(e.operator_name)
+      out << ',' << fmt_num(e.vibration_duration_s) << ',' << model::to_string(e.table) << ',' << csv_text(e.operator_name)
           << ',' << p.phase << ',' << p.heights_m.size() << ',' << heights << ',' << fmt_num(p.density.mean_height_m)
           << ',' << fmt_num(p.density.height_std_m) << ',' << fmt_num(p.density.packing_density) << ','
           << fmt_num(p.density.standard_uncertainty) << ',' << fmt_num(p.density.bulk_density_kg_m3) << ','
-          << csv_field(e.note) << '\n';
+          << csv_text(e.note) << '\n';
     }
   }
 }

@@ -250,6 +250,20 @@ void SensorRunWriter::finish(RunStatus status) {
 }
 
 // ---------------------------------------------------------------------------------------------
+std::vector<double> SensorRunData::times_s() const {
+  std::vector<double> t(ticks.size());
+  // Integer ticks x resolution: the stored clock never drifts.
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<double>(ticks[i]) * info.tick_resolution_s;
+  return t;
+}
+
+std::vector<double> SensorRunData::channel_values_m(std::size_t c) const {
+  const std::size_t w = info.channels.size();
+  std::vector<double> v(ticks.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = values_m[i * w + c];
+  return v;
+}
+
 SensorRunData load_sensor_run(Connection& db, std::int64_t run_id) {
   Statement run = db.prepare(
       "SELECT source_uri, experiment_id, channels, tick_resolution_s, metadata_json, status, "

@@ -12,6 +12,7 @@
 #include <set>
 
 #include "rigtwin/db/schema.hpp"
+#include "csv_cell.hpp"
 #include "validate.hpp"
 
 namespace rigtwin::db {
@@ -134,13 +135,8 @@ void load_details(Connection& db, SimulationRecord& r, bool with_series) {
   }
 }
 
-// CSV cell: numbers shortest round-trip, text quoted when it holds a separator or quote.
-std::string csv_text(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
+// CSV cells: numbers shortest round-trip, text by csv_cell.hpp's rule.
+using detail::csv_text;
 
 std::string csv_num(std::optional<double> v) { return v && std::isfinite(*v) ? fmt_num(*v) : ""; }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <ostream>
 
+#include "csv_cell.hpp"
 #include "validate.hpp"
 
 namespace rigtwin::db {
@@ -58,13 +59,7 @@ void export_table_csv(Connection& db, const std::string& table, std::ostream& ou
         default: {
           const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(raw, c));
           const std::string s = t ? t : "";
-          if (s.find_first_of(",\"\n\r") == std::string::npos) {
-            out << s;
-          } else {
-            out << '"';
-            for (const char ch : s) out << (ch == '"' ? "\"\"" : std::string(1, ch));
-            out << '"';
-          }
+          out << detail::csv_text(s);
         }
       }
     }

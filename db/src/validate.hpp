@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "rigtwin/model/number_text.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::db::detail {
@@ -39,10 +40,9 @@ inline void require_name(const std::string& name, const std::string& field) {
 
 /// A decimal id ("12") or nothing.
 inline std::optional<std::int64_t> as_id(std::string_view text) {
-  if (text.empty()) return std::nullopt;
-  std::int64_t v = 0;
-  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || v <= 0) return std::nullopt;
+  if (text.empty() || text.front() == '+') return std::nullopt;  // a name that starts with '+'
+  const std::optional<std::int64_t> v = model::parse_integer(text);
+  if (!v || *v <= 0) return std::nullopt;
   return v;
 }
 

@@ -8,6 +8,7 @@
 
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/material.hpp"
+#include "rigtwin/sim/catalogue_material.hpp"
 #include "text_io.hpp"
 #include "toml_reader.hpp"
 
@@ -20,15 +21,7 @@ MaterialProps read_material(TomlReader& t, bool need_name) {
   MaterialProps m;
   if (auto cat = t.string("catalogue")) {
     try {
-      const model::Material& c = model::find_material(*cat);
-      m.name = std::string(c.name);
-      m.density_kg_m3 = c.density_kg_m3;
-      m.youngs_modulus_pa = c.youngs_modulus_pa;
-      m.poisson_ratio = c.poisson_ratio;
-      m.surface_energy_j_m2 = c.surface_energy_j_m2;
-      m.friction = c.friction;
-      m.rolling_friction = c.rolling_friction;
-      m.restitution = c.restitution;
+      m = catalogue_material(model::find_material(*cat));
     } catch (const InputError& e) {
       t.fail("catalogue", e.what());
     }

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/number_text.hpp"
 
 namespace rigtwin::sim::detail {
 
@@ -27,19 +28,15 @@ std::vector<std::string_view> split_ws(std::string_view line) {
 }
 
 bool to_double(std::string_view tok, double& out) noexcept {
-  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  const auto r = std::from_chars(b, e, out);
-  return r.ec == std::errc{} && r.ptr == e && std::isfinite(out);
+  const std::optional<double> v = model::parse_finite_number(tok);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 bool to_int64(std::string_view tok, std::int64_t& out) noexcept {
-  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  const auto r = std::from_chars(b, e, out);
-  return r.ec == std::errc{} && r.ptr == e;
+  const std::optional<std::int64_t> v = model::parse_integer(tok);
+  if (v) out = *v;
+  return v.has_value();
 }
 
 std::string slurp(const std::filesystem::path& path) {

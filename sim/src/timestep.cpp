@@ -12,6 +12,13 @@ double rayleigh_time(double inRadius_m, double inDensity_kg_m3, double inYoung_p
   return std::numbers::pi * inRadius_m * std::sqrt(inDensity_kg_m3 / g) / (0.1631 * inPoisson + 0.8766);
 }
 
+double youngs_modulus_for_rayleigh_time(double inTime_s, double inRadius_m, double inDensity_kg_m3, double inPoisson) {
+  // t_R = pi R sqrt(rho / G) / k  =>  G = rho (pi R / (k t_R))^2, Y = 2 (1 + nu) G.
+  const double k = 0.1631 * inPoisson + 0.8766;
+  const double g = inDensity_kg_m3 * std::pow(std::numbers::pi * inRadius_m / (k * inTime_s), 2);
+  return 2.0 * (1.0 + inPoisson) * g;
+}
+
 double hertz_contact_time(double inMeff_kg, double inReff_m, double inYstar_pa, double inSpeed_m_s) {
   return 2.87 * std::pow(inMeff_kg * inMeff_kg / (inReff_m * inYstar_pa * inYstar_pa * inSpeed_m_s), 0.2);
 }

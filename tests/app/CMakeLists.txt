@@ -17,22 +17,10 @@ if(TEST_SOURCES)
     RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(test_app rigtwin)
-  # The report renderer is unit-tested in-process (report_test.cpp).
-  target_sources(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/src/report_svg.cpp
-    ${PROJECT_SOURCE_DIR}/app/src/report_figures.cpp ${PROJECT_SOURCE_DIR}/app/src/report_tables.cpp
-    ${PROJECT_SOURCE_DIR}/app/src/report_html.cpp)
-  target_include_directories(test_app PRIVATE ${PROJECT_SOURCE_DIR}/app/src)
 endif()
 # The static half of the security promises (scripts/check-safety.sh): no shell or exec, no
 # listening socket, SQL values only through bound parameters.
 add_test(NAME safety_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-safety.sh)
 set_tests_properties(safety_check PROPERTIES LABELS "unit;security" TIMEOUT 60)
-# The recorder's reader/writer threads in-process, without the DEM core (cheap under TSan).
-rigtwin_add_test(test_record SOURCES record_threads.cpp ${PROJECT_SOURCE_DIR}/app/src/daq_record.cpp
-  ${PROJECT_SOURCE_DIR}/app/src/db_cli.cpp DEPS rigtwin::daq rigtwin::db spdlog::spdlog nlohmann_json::nlohmann_json
-  SQLite::SQLite3 LABELS "unit;record;io")
-target_include_directories(test_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/app/src)
-target_compile_definitions(test_record PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>")
-
 # The demo's real report in headless Chromium (own folder, so its labels stay its own).
 add_subdirectory(browser)

@@ -13,6 +13,7 @@
 
 #include "rigtwin/db/sqlite.hpp"
 #include "rigtwin/model/density.hpp"
+#include "rigtwin/model/kinematics.hpp"
 
 namespace rigtwin::db {
 
@@ -69,8 +70,9 @@ struct Container {
   std::string note;
 };
 
-enum class CarryingTable { top, middle, bottom };
-[[nodiscard]] std::string_view to_string(CarryingTable table) noexcept;
+/// The table that carries the container: one of the rig's three (model::Table; its names are
+/// model::to_string's).
+using CarryingTable = model::Table;
 [[nodiscard]] CarryingTable carrying_table_from_string(std::string_view text);  ///< InputError("--table")
 
 /// What add_experiment needs. Rig, powder and container are referenced by name or by id

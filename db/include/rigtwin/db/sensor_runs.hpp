@@ -102,6 +102,14 @@ struct SensorRunData {
   std::vector<std::int64_t> ticks;  ///< ascending tick order
   std::vector<double> values_m;     ///< row-major, ticks.size() x channels; NaN = missing
   std::uint64_t quarantined = 0;    ///< number of quarantined lines
+
+  /// Sample times in seconds: tick x tick_resolution_s, so t = 0 is tick 0 of the source's clock
+  /// (time_s = 0 of a replayed log, the start of a virtual rig), not the run's first sample. The
+  /// one conversion every reader uses (daq analyze --run, the twin, the report, the demo), so a
+  /// phase means the same everywhere and a run analyses as the log it was recorded from.
+  [[nodiscard]] std::vector<double> times_s() const;
+  /// Channel `c`'s column (NaN = missing).
+  [[nodiscard]] std::vector<double> channel_values_m(std::size_t c) const;
 };
 
 struct SensorRunEvent {

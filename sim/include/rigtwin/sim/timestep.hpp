@@ -4,6 +4,10 @@ namespace rigtwin::sim {
 
 /// Rayleigh time t_R = pi R sqrt(rho / G) / (0.1631 nu + 0.8766), G = Y / (2 (1 + nu)).
 [[nodiscard]] double rayleigh_time(double inRadius_m, double inDensity_kg_m3, double inYoung_pa, double inPoisson);
+/// Its inverse in Y: the Young's modulus whose Rayleigh time is inTime_s (the twin softens the
+/// modulus so that its fixed time step is a set fraction of t_R).
+[[nodiscard]] double youngs_modulus_for_rayleigh_time(double inTime_s, double inRadius_m, double inDensity_kg_m3,
+                                                      double inPoisson);
 /// Elastic Hertz contact time t_H = 2.87 (m*^2 / (R* Y*^2 v))^{1/5}.
 [[nodiscard]] double hertz_contact_time(double inMeff_kg, double inReff_m, double inYstar_pa, double inSpeed_m_s);
 /// Elastic Hertz maximum overlap xi_max = (15 m* v^2 / (16 Y* sqrt R*))^{2/5}.

@@ -1,0 +1,114 @@
+// The twin commands' shared flags, error names, progress line and run JSON (see twin_cli.hpp).
+#include "twin_cli.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "rigtwin/model/error.hpp"
+#include "rigtwin/sim/scene.hpp"
+#include "version.hpp"
+
+namespace rigtwin::app {
+
+void add_twin_size_options(CLI::App* cmd, TwinCliArgs& a) {
+  cmd->add_option("--scene", a.scene, "base scene (TOML): its first material, contact model and fixed time step "
+                                      "replace the defaults");
+  cmd->add_option("--particles", a.particles, "about this many particles in the scaled bed (the container never "
+                                              "drops below 20 particle radii)")
+      ->capture_default_str()->check(CLI::Range(50, 200000));
+  cmd->add_option("--cycles", a.cycles, "vibration length in periods of the lowest frequency (+1 period of ramp in, +1 out)")
+      ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--max-vibration-s", a.max_vibration_s, "cap on the simulated vibration time (s)")
+      ->capture_default_str()->check(CLI::Range(0.001, 100.0));
+  cmd->add_option("--dt-s", a.dt_s, "time step (s); the modulus is softened to 0.25 Rayleigh times at this step")
+      ->capture_default_str()->check(CLI::Range(1e-9, 1e-3));
+  cmd->add_option("--seed", a.seed, "seed of the particle sizes and insertion")->capture_default_str();
+}
+
+twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
+  twin::TwinOptions o;
+  o.target_particles = a.particles;
+  o.max_particles = std::max<std::int64_t>(20000, 4 * a.particles);
+  o.cycles = a.cycles;
+  o.dt_s = a.dt_s;
+  o.max_vibration_s = a.max_vibration_s;
+  o.seed = a.seed;
+  if (!a.scene.empty()) {
+    try {
+      o.base = sim::load_scene(a.scene);
+    } catch (const InputError& e) {
+      throw InputError("--scene", e.what());
+    }
+  }
+  return o;
+}
+
+twin::TwinContext make_twin_context(const std::string& db_file, int threads) {
+  twin::TwinContext c;
+  c.base_dir = std::filesystem::absolute(db_file).parent_path();
+  c.code_version = code_version();
+  c.threads = threads;
+  return c;
+}
+
+FlagNames twin_flag_names() {
+  return {{"experiment", "--experiment"}, {"vibration", "--experiment"}, {"base scene", "--scene"},
+          {"bed size", "--particles"}};
+}
+
+void ProgressLine::update(double fraction, double elapsed_s, const std::string& detail) {
+  const std::lock_guard lock(mMutex);
+  if (elapsed_s - mLast < mEvery && fraction < 1.0) return;
+  mLast = elapsed_s;
+  const std::string left =
+      fraction > 0.02 ? fmt::format("~{:.0f} s left", elapsed_s * (1.0 - fraction) / fraction) : "estimating time left";
+  spdlog::info("{}: {:3.0f} %{}, {:.0f} s elapsed, {}", mWhat, 100.0 * fraction, detail.empty() ? "" : ", " + detail,
+               elapsed_s, left);
+}
+
+nlohmann::json simulation_json(const db::SimulationRecord& r, bool reused) {
+  nlohmann::json j{{"simulation_id", r.id},       {"reused", reused},          {"kind", std::string(db::to_string(r.kind))},
+                   {"particles", r.particle_count}, {"wall_s", r.wall_s},      {"dt_s", r.dt_s},
+                   {"threads", r.threads},        {"seed", r.seed},            {"code_version", r.code_version},
+                   {"content_hash", r.content_hash}, {"output_dir", r.output_dir}, {"created_at", r.created_at}};
+  if (r.experiment_id) j["experiment_id"] = *r.experiment_id;
+  if (!r.series_name.empty()) j["series_name"] = r.series_name;
+  nlohmann::json motion = nlohmann::json::array();
+  for (const auto& m : r.motion)
+    motion.push_back({{"axis", std::string(1, m.axis)}, {"amplitude_mm", m.amplitude_m * 1e3},
+                      {"frequency_hz", m.frequency_hz}, {"phase_rad", m.phase_rad}});
+  j["motion"] = motion;
+  nlohmann::json res = nlohmann::json::object();
+  // Result keys carry their unit in the name already (bed_height_m, youngs_modulus_pa, ...).
+  for (const auto& v : r.results) res[v.key] = std::isfinite(v.value) ? nlohmann::json(v.value) : nlohmann::json(nullptr);
+  j["results"] = res;
+  if (!r.physics_json.empty()) {
+    const auto p = nlohmann::json::parse(r.physics_json, nullptr, false);
+    if (!p.is_discarded()) j["physics"] = p;
+  }
+  return j;
+}
+
+std::string simulation_text(const db::SimulationRecord& r, bool reused) {
+  auto v = [&](const char* key) {
+    const auto x = r.result(key);
+    return x ? fmt::format("{:.4f}", *x) : std::string("n/a");
+  };
+  std::string s = fmt::format("simulation {} ({}{}): {} particles, dt {:g} s, {:.1f} s wall, output {}\n", r.id,
+                              db::to_string(r.kind), reused ? ", reused" : "", r.particle_count, r.dt_s, r.wall_s,
+                              r.output_dir);
+  for (const auto& m : r.motion)
+    s += fmt::format("  motion {}: A {:.4f} mm, f {:.3f} Hz, phi {:+.3f} rad\n", m.axis, m.amplitude_m * 1e3,
+                     m.frequency_hz, m.phase_rad);
+  s += fmt::format("  packing density A {}  B {}  C {}  bulk (Eq. 8) {}  peer region {}\n", v("packing_density_a"),
+                   v("packing_density_b"), v("packing_density_c"), v("packing_density_bulk_eq8"),
+                   v("packing_fraction_peer"));
+  const auto conv = r.result("convergence_bulk_change_2_cycles");
+  if (conv) s += fmt::format("  convergence: bulk changed {:.4f} over the last 2 cycles\n", *conv);
+  return s;
+}
+
+}  // namespace rigtwin::app

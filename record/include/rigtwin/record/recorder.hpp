@@ -1,0 +1,47 @@
+#pragma once
+// The recording loop behind `rigtwin daq record`: a daq::SampleSource into a db::SensorRunWriter,
+// with an optional CSV copy, progress on stderr, and SIGINT/SIGTERM ending the run as aborted.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace rigtwin::record {
+
+struct RecordOptions {
+  std::string source;
+  std::string db;
+  std::optional<std::int64_t> experiment_id;
+  std::optional<double> duration_s;  ///< of stream time (and wall time, for a silent source)
+  std::string log_out;               ///< also write the samples to this CSV, if set
+  bool quiet = false;                ///< no progress lines
+  std::size_t queue_bytes = std::size_t{64} << 20;  ///< read-ahead between source and database
+  int busy_timeout_ms = 5000;        ///< wait this long for another process's write lock at start
+};
+
+struct RecordResult {
+  std::int64_t run_id = 0;            ///< 0 if no run was created (nothing ever arrived)
+  std::string status;                 ///< complete | aborted
+  std::uint64_t samples = 0;          ///< ticks stored
+  std::uint64_t values = 0;           ///< channel values stored
+  std::uint64_t bad_lines = 0;
+  std::uint64_t events = 0;
+  double stream_s = 0.0;              ///< last tick - first tick (s)
+  double wall_s = 0.0;
+  int stale_runs_aborted = 0;
+  int signal = 0;                     ///< SIGINT / SIGTERM that ended it, else 0
+  std::uint64_t backpressure_events = 0;  ///< times the write queue filled and reading paused
+  double read_paused_s = 0.0;         ///< total time reading waited for the database
+  std::size_t queue_high_water_bytes = 0;
+};
+
+/// Records until the source finishes, --duration-s passes, or a signal arrives. A bad source
+/// URI or replay header throws rigtwin::InputError before anything is written. The source is
+/// read on this thread and written on another, through a bounded queue (daq/batch_queue.hpp):
+/// a database slower than the source fills it, and then reading pauses — reported as a
+/// `backpressure` event and a warning, never a silent drop. A database locked by another
+/// process mid-run is waited out (warnings; the queue absorbs the stall). A write failure (disk
+/// full, I/O error) stops the run with std::runtime_error saying how many samples are kept.
+RecordResult record_run(const RecordOptions& options);
+
+}  // namespace rigtwin::record

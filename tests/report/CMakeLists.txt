@@ -1,0 +1,7 @@
+# The report in-process (rigtwin::report): renderers on hand-made ReportData (SVG, figures,
+# tables, the page) and the query on a real SQLite file.
+file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+rigtwin_add_test(test_report SOURCES ${TEST_SOURCES} DEPS rigtwin::report LABELS "unit;report")
+if(TARGET test_report)
+  target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)  # run_cli.hpp: TempDir
+endif()

@@ -1,0 +1,63 @@
+#pragma once
+// One twin run: a vibration of a settled bed, identified by a content hash (scene text + code
+// version + kind + experiment or sweep) and stored, with its results and time series, in one
+// transaction when it completes, so a killed run leaves nothing and a repeated request reuses
+// the stored one. The three phases are separate so that a batch (batch.hpp) runs the DEM part of
+// several runs at once while only one thread at a time touches the database:
+//   prepare_run (no I/O) -> find_stored_run (db) -> simulate_run (DEM, no db) -> store_run (db).
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rigtwin/db/simulations.hpp"
+#include "rigtwin/db/sqlite.hpp"
+#include "rigtwin/twin/bed.hpp"
+#include "rigtwin/twin/context.hpp"
+#include "rigtwin/twin/scene.hpp"
+
+namespace rigtwin::twin {
+
+struct TwinRunRequest {
+  db::SimulationKind kind = db::SimulationKind::twin;
+  std::optional<std::int64_t> experiment_id;
+  std::optional<std::int64_t> powder_id, container_id;
+  std::string series_name;
+  std::vector<TwinAxis> axes;
+};
+
+/// Progress of one run: fraction of its simulated time done, wall seconds so far.
+using TwinProgress = std::function<void(double fraction, double elapsed_s)>;
+
+struct TwinRunOutcome {
+  std::int64_t simulation_id = 0;
+  bool reused = false;
+  db::SimulationRecord record;  ///< as stored (without series when reused)
+};
+
+/// A run ready to go: its scene text (the stored scene) and its content hash.
+struct PreparedRun {
+  TwinRunRequest request;
+  std::string scene_text;
+  std::string content_hash;
+};
+
+/// Builds the vibration scene and its hash. Throws TwinError(vibration) when no axis moves.
+[[nodiscard]] PreparedRun prepare_run(const TwinContext& inCtx, const SettledBedHandle& inBed,
+                                      const TwinOptions& inOptions, const TwinRunRequest& inRequest);
+/// The stored run with the same content hash, if any (its record without series).
+[[nodiscard]] std::optional<TwinRunOutcome> find_stored_run(db::Connection& ioDb, const PreparedRun& inRun);
+/// Runs the DEM part; touches no database. The record is complete but not yet stored (id 0).
+[[nodiscard]] db::SimulationRecord simulate_run(const TwinContext& inCtx, const SettledBedHandle& inBed,
+                                                const TwinOptions& inOptions, const PreparedRun& inRun,
+                                                const TwinProgress& inProgress = {});
+/// Stores the record (one transaction); sets and returns its id.
+std::int64_t store_run(db::Connection& ioDb, db::SimulationRecord& ioRecord);
+
+/// The four phases in a row: reuses the stored run or runs and stores it.
+[[nodiscard]] TwinRunOutcome run_twin(db::Connection& ioDb, const TwinContext& inCtx, const SettledBedHandle& inBed,
+                                      const TwinOptions& inOptions, const TwinRunRequest& inRequest,
+                                      const TwinProgress& inProgress = {});
+
+}  // namespace rigtwin::twin

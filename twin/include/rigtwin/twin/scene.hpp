@@ -1,0 +1,90 @@
+#pragma once
+// The twin's scene: how an experiment's powder, container and bed become a small DEM scene
+// (docs/twin.md "Scaling rule"). The real bed holds ~1e8-1e9 particles, so the twin is the real
+// bed scaled geometrically by s < 1 in every length (diameter, fill height, the paper's
+// measuring positions A, B, C at 5, 14, 23 mm), while the particles keep their real sizes, mass
+// and the measured vibration (A, f, phi are not scaled: they act on the particle scale). s is
+// chosen so that the bed holds about `target_particles`, but never so small that the inner
+// diameter drops below 20 mean particle radii (the paper's limit against wall effects,
+// Section 4.1). The modulus is softened so that the time step fits 0.25 Rayleigh times of the
+// smallest particle (the peers' practice; surface energy scaled with it).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/simulations.hpp"
+#include "rigtwin/sim/scene.hpp"
+
+namespace rigtwin::twin {
+
+struct TwinOptions {
+  std::int64_t target_particles = 800;
+  std::int64_t max_particles = 20000;
+  double min_radii_across = 20.0;  ///< paper Sec. 4.1: inner diameter >= 20 particle radii
+  double dt_s = 2e-6;              ///< the twin's fixed time step; the modulus is softened to fit it
+  double cycles = 6.0;             ///< vibration length in periods of the lowest frequency
+  double max_vibration_s = 0.6;    ///< cap on the simulated vibration time
+  double settle_s = 0.03;          ///< settle stage limit (stops earlier when at rest)
+  double rest_s = 0.01;            ///< rest after the vibration, before measuring (the peers rest)
+  std::uint64_t seed = 12345;
+  /// --scene BASE: its first material, contact model and fixed time step replace the defaults.
+  std::optional<sim::SceneSpec> base;
+};
+
+/// Everything the settle scene depends on, and the scaled geometry.
+struct TwinBed {
+  std::string powder_name, container_name, material_key;
+  double particle_density_kg_m3 = 0.0;
+  double d_mean_m = 0.0, d_min_m = 0.0, d_max_m = 0.0;
+  std::string psd_toml;                  ///< the [particles.psd] table
+  double youngs_modulus_real_pa = 0.0;   ///< catalogue
+  double youngs_modulus_pa = 0.0;        ///< twin (softened)
+  double surface_energy_j_m2 = 0.0;      ///< twin (scaled with the modulus)
+  double real_diameter_m = 0.0, real_fill_height_m = 0.0;
+  double packing_before = 0.0;           ///< Eq. 8 before vibration: sets the particle count
+  double scale = 1.0;                    ///< twin length / real length
+  double diameter_m = 0.0, height_m = 0.0, fill_height_m = 0.0;
+  std::int64_t particle_count = 0;
+  std::vector<double> slab_heights_m;    ///< 5, 14, 23 mm x scale (A, B, C)
+  double slab_thickness_m = 0.0;
+  double wall_margin_m = 0.0;
+  std::vector<std::string> notes;        ///< what was scaled or softened, and why
+  std::string bed_key;                   ///< identifies the shared bed of powder + container (bed.hpp)
+};
+
+/// One axis of the twin's container motion (Eq. 15), from the measured vibration or a sweep: the
+/// same record the database stores per axis (simulation_motion).
+using TwinAxis = db::SimulationAxisMotion;
+
+/// One axis of the vibration as the sampled displacement the scene drives the walls with.
+struct TwinMotionSamples {
+  std::vector<double> times_s;
+  std::vector<double> displacement_m;
+};
+/// S(t) = A e(t) sin(2 pi f t + phi) (Eq. 15) on [0, length_s], e a C1 envelope that ramps in
+/// over the first `ramp_s` and out over the last, so the motion starts and ends at rest.
+[[nodiscard]] TwinMotionSamples twin_motion_samples(const TwinAxis& axis, double length_s, double ramp_s);
+
+/// The model size distribution of a stored powder. Throws InputError("powder", ...) naming the
+/// powder and how to give it a PSD when it has none (a measured kind without a table).
+[[nodiscard]] model::SizeDistribution powder_distribution(const db::Powder& powder);
+
+/// Plans the scaled bed. Throws InputError naming what does not fit (a container narrower than
+/// 20 particle radii, a bed that needs more than max_particles, an unknown material).
+[[nodiscard]] TwinBed plan_twin_bed(const db::Powder& powder, const db::Container& container,
+                                    double fill_height_m, double packing_before, const TwinOptions& options);
+
+/// The settle scene: random insertion, settle, checkpoint "settled.ckpt".
+[[nodiscard]] std::string settle_scene_toml(const TwinBed& bed, const TwinOptions& options);
+/// The vibration scene: the settled bed from `checkpoint_path` (relative to the scene's base
+/// folder), a vibrate stage driving each axis with twin_motion_samples (one period of ramp in and
+/// out around `cycles` periods), a rest, measurements at A, B, C and Eq. 8.
+[[nodiscard]] std::string vibrate_scene_toml(const TwinBed& bed, const TwinOptions& options,
+                                             const std::string& checkpoint_path, const std::vector<TwinAxis>& axes);
+
+/// What the scaled twin cannot represent (docs/twin.md), for the report and --json.
+[[nodiscard]] std::vector<std::string> twin_limitations(const TwinBed& bed);
+
+}  // namespace rigtwin::twin

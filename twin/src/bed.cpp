@@ -1,0 +1,117 @@
+// The shared settled bed (see bed.hpp; docs/twin.md "Settle once").
+#include "rigtwin/twin/bed.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "rigtwin/db/schema.hpp"
+#include "rigtwin/db/simulations.hpp"
+#include "rigtwin/sim/build.hpp"
+#include "rigtwin/twin/error.hpp"
+#include "run_record.hpp"
+
+namespace rigtwin::twin {
+
+namespace fs = std::filesystem;
+using detail::cNaN;
+
+SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,
+                                    const db::Container& container, const TwinBed& bed, const TwinOptions& o) {
+  SettledBedHandle h;
+  h.bed = bed;
+  const std::string text = settle_scene_toml(bed, o);
+  const std::string hash = db::content_hash({"settle", text, ctx.code_version});
+  if (const std::optional<db::SettledBed> stored = db::find_settled_bed(conn, hash)) {
+    const fs::path file = ctx.base_dir / stored->checkpoint_path;
+    std::error_code ec;
+    if (fs::exists(file, ec) && db::file_content_hash(file) == stored->checkpoint_hash) {
+      h.checkpoint_path = stored->checkpoint_path;
+      h.settle_simulation_id = stored->simulation_id.value_or(0);
+      h.reused = true;
+      spdlog::info("settled bed {} reused ({} particles, {})", hash, stored->particle_count, file.string());
+      return h;
+    }
+    spdlog::warn("settled bed {}: checkpoint {} is missing or changed; settling again", hash, file.string());
+  }
+  const fs::path out = ctx.base_dir / "twin" / "beds" / hash;
+  spdlog::info("settling {} particles of '{}' in '{}' (scaled to {:.3f} mm) -> {}", bed.particle_count, powder.name,
+               container.name, bed.diameter_m * 1e3, out.string());
+  const sim::SceneSpec spec = sim::parse_scene(text, "settle.toml", ctx.base_dir);
+  const sim::RunReport rep = sim::run_scene(spec, sim::RunOptions{out, ctx.threads, {}});
+  const fs::path ckpt = out / "settled.ckpt";
+  db::SimulationRecord r = detail::run_record(db::SimulationKind::settle, hash, text, ctx, o, rep, bed, out);
+  r.series_name = "bed " + bed.bed_key;  // settle runs: the shared bed's key (plan_shared_bed)
+  r.powder_id = powder.id;
+  r.container_id = container.id;
+  r.results.push_back({"real_fill_height_m", bed.real_fill_height_m, "m"});
+  r.results.push_back({"packing_before", bed.packing_before, ""});
+  db::SettledBed b;
+  b.scene_hash = hash;
+  b.powder_id = powder.id;
+  b.container_id = container.id;
+  b.checkpoint_path = detail::relative_path(ckpt, ctx.base_dir);
+  b.checkpoint_hash = db::file_content_hash(ckpt);
+  b.checkpoint_bytes = static_cast<std::int64_t>(fs::file_size(ckpt));
+  b.particle_count = static_cast<std::int64_t>(rep.particles);
+  {
+    db::Transaction tx(conn);  // the settle run and its bed record together
+    b.simulation_id = db::insert_simulation(conn, r);
+    db::put_settled_bed(conn, b);
+    tx.commit();
+  }
+  h.checkpoint_path = b.checkpoint_path;
+  h.settle_simulation_id = *b.simulation_id;
+  h.wall_s = rep.wall_time_s;
+  spdlog::info("settled in {:.1f} s wall: {} particles, bulk (Eq. 8) {:.4f}", rep.wall_time_s, rep.particles,
+               rep.measurements.bulk ? rep.measurements.bulk->packing_density : cNaN);
+  return h;
+}
+
+TwinBed plan_shared_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,
+                        const db::Container& container, const TwinOptions& o, std::optional<BedFill> fill) {
+  std::string base_text;
+  if (o.base) base_text = o.base->file.string();
+  const std::string key = db::content_hash(
+      {ctx.code_version, std::to_string(powder.id), std::to_string(container.id),
+       fmt::format("{} {:.17g} {} {:.17g} {:.17g}", o.target_particles, o.dt_s, o.seed, o.settle_s, o.min_radii_across),
+       base_text,
+       fill ? fmt::format("{:.17g} {:.17g}", fill->height_m, fill->packing_density) : std::string("experiments")});
+  std::optional<BedFill> state = fill;
+  if (!state) {
+    db::SimulationFilter f;
+    f.kind = db::SimulationKind::settle;
+    f.powder_id = powder.id;
+    f.container_id = container.id;
+    f.series_name = "bed " + key;
+    const auto settled = db::list_simulations(conn, f);
+    if (!settled.empty()) {
+      const auto h = settled.back().result("real_fill_height_m");
+      const auto rho = settled.back().result("packing_before");
+      if (h && rho) state = BedFill{*h, *rho};
+    }
+  }
+  if (!state) {
+    double h = 0.0, rho = 0.0;
+    int n = 0;
+    for (const auto& e : db::list_experiments(conn)) {
+      if (e.powder_id != powder.id || e.container_id != container.id || e.phases.empty()) continue;
+      h += e.phases.front().density.mean_height_m;
+      rho += e.phases.front().density.packing_density;
+      ++n;
+    }
+    if (n == 0) {
+      throw TwinError(Subject::fill, fmt::format("no experiment of powder '{}' in container '{}' gives the bed before "
+                                                 "vibration (Eq. 8 heights); add one with rigtwin experiment add, or "
+                                                 "give the fill height and initial density",
+                                                 powder.name, container.name));
+    }
+    state = BedFill{h / n, rho / n};
+  }
+  TwinBed bed = plan_twin_bed(powder, container, state->height_m, state->packing_density, o);
+  bed.bed_key = key;
+  return bed;
+}
+
+}  // namespace rigtwin::twin

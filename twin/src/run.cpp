@@ -1,0 +1,123 @@
+// One twin run in four phases (see run.hpp; docs/twin.md).
+#include "rigtwin/twin/run.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "rigtwin/db/schema.hpp"
+#include "rigtwin/model/kinematics.hpp"
+#include "rigtwin/sim/build.hpp"
+#include "run_record.hpp"
+
+namespace rigtwin::twin {
+
+namespace fs = std::filesystem;
+using detail::cNaN;
+
+PreparedRun prepare_run(const TwinContext& ctx, const SettledBedHandle& bed, const TwinOptions& o,
+                        const TwinRunRequest& q) {
+  PreparedRun p;
+  p.request = q;
+  p.scene_text = vibrate_scene_toml(bed.bed, o, bed.checkpoint_path, q.axes);
+  p.content_hash = db::content_hash({db::to_string(q.kind), p.scene_text, ctx.code_version,
+                                     q.experiment_id ? std::to_string(*q.experiment_id) : std::string("-"),
+                                     q.series_name});
+  return p;
+}
+
+std::optional<TwinRunOutcome> find_stored_run(db::Connection& conn, const PreparedRun& run) {
+  const std::optional<std::int64_t> id = db::find_simulation_by_hash(conn, run.content_hash);
+  if (!id) return std::nullopt;
+  return TwinRunOutcome{*id, true, db::get_simulation(conn, *id, false)};
+}
+
+db::SimulationRecord simulate_run(const TwinContext& ctx, const SettledBedHandle& bed, const TwinOptions& o,
+                                  const PreparedRun& run, const TwinProgress& progress) {
+  const TwinRunRequest& q = run.request;
+  const sim::SceneSpec spec = sim::parse_scene(run.scene_text, "twin.toml", ctx.base_dir);
+  const fs::path dir = ctx.base_dir / "twin" / "runs" / run.content_hash;
+  double total_s = 0.0;
+  for (const auto& st : spec.stages) total_s += st.max_time_s;
+
+  // Time series at every stage check of the vibrate and rest stages, t from the vibration start.
+  std::vector<db::SimulationSeries> series = {{"packing_density_a", {}, {}},       {"packing_density_b", {}, {}},
+                                              {"packing_density_c", {}, {}},       {"packing_density_bulk_eq8", {}, {}},
+                                              {"packing_fraction_peer", {}, {}},   {"kinetic_energy_j", {}, {}}};
+  double t_origin = cNaN;
+  const auto wall0 = std::chrono::steady_clock::now();
+  sim::RunOptions ro{dir, ctx.threads, {}};
+  ro.on_check = [&](const sim::Simulation& s, const sim::StageCheck& c) {
+    if (std::isnan(t_origin)) t_origin = c.stage_start_s;
+    const double t = s.time_s() - t_origin;
+    const sim::Measurements m = sim::measure_bed(s, spec, c.mean_diameter_m);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const bool ok = i < m.slabs.size() && m.slab_below_surface[i];
+      series[i].t_s.push_back(t);
+      series[i].values.push_back(ok ? m.slabs[i].packing_fraction : cNaN);
+    }
+    series[3].t_s.push_back(t);
+    series[3].values.push_back(m.bulk ? m.bulk->packing_density : cNaN);
+    series[4].t_s.push_back(t);
+    series[4].values.push_back(m.peer ? m.peer->packing_fraction : cNaN);
+    series[5].t_s.push_back(t);
+    series[5].values.push_back(s.kinetic_energy().total_j());
+    if (progress) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      progress(total_s > 0.0 ? std::min(1.0, t / total_s) : 1.0, elapsed);
+    }
+  };
+  const sim::RunReport rep = sim::run_scene(spec, ro);
+
+  db::SimulationRecord r = detail::run_record(q.kind, run.content_hash, run.scene_text, ctx, o, rep, bed.bed, dir);
+  r.experiment_id = q.experiment_id;
+  r.powder_id = q.powder_id;
+  r.container_id = q.container_id;
+  r.series_name = q.series_name;
+  double gamma = 0.0;
+  r.motion = q.axes;
+  for (const TwinAxis& a : q.axes) {
+    gamma = std::max(gamma, model::vibration_intensity(a.amplitude_m, a.frequency_hz));  // Eq. 17
+  }
+  r.results.push_back({"vibration_intensity", gamma, ""});
+  // Convergence: change of the Eq. 8 bulk density over the last two periods of the vibration.
+  double f_min = q.axes.front().frequency_hz;
+  for (const TwinAxis& a : q.axes) f_min = std::min(f_min, a.frequency_hz);
+  const auto& bulk = series[3];
+  const double t_vib_end = spec.stages.front().max_time_s;
+  double change = cNaN;
+  double at_end = cNaN;
+  for (std::size_t i = 0; i < bulk.t_s.size(); ++i) {
+    if (bulk.t_s[i] <= t_vib_end + 1e-12) at_end = bulk.values[i];
+  }
+  for (std::size_t i = 0; i < bulk.t_s.size(); ++i) {
+    if (bulk.t_s[i] <= t_vib_end - 2.0 / f_min + 1e-12) change = std::abs(at_end - bulk.values[i]);
+  }
+  r.results.push_back({"convergence_bulk_change_2_cycles", change, ""});
+  r.results.push_back({"converged", std::isfinite(change) ? (change < 0.005 ? 1.0 : 0.0) : cNaN, ""});
+  r.series = std::move(series);
+  if (rep.max_overlap_over_radius > 0.1) {
+    spdlog::warn("twin run: largest overlap {:.3f} r: the softened modulus is at its limit; use a smaller time step",
+                 rep.max_overlap_over_radius);
+  }
+  return r;
+}
+
+std::int64_t store_run(db::Connection& conn, db::SimulationRecord& r) {
+  r.id = db::insert_simulation(conn, r);
+  return r.id;
+}
+
+TwinRunOutcome run_twin(db::Connection& conn, const TwinContext& ctx, const SettledBedHandle& bed,
+                        const TwinOptions& o, const TwinRunRequest& q, const TwinProgress& progress) {
+  const PreparedRun run = prepare_run(ctx, bed, o, q);
+  if (std::optional<TwinRunOutcome> stored = find_stored_run(conn, run)) return std::move(*stored);
+  TwinRunOutcome out;
+  out.record = simulate_run(ctx, bed, o, run, progress);
+  out.simulation_id = store_run(conn, out.record);
+  return out;
+}
+
+}  // namespace rigtwin::twin

@@ -1,0 +1,296 @@
+// The twin's scaled scene (see scene.hpp and docs/twin.md "Scaling rule").
+#include "rigtwin/twin/scene.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <sstream>
+
+#include "rigtwin/twin/error.hpp"
+#include "rigtwin/model/material.hpp"
+#include "rigtwin/model/measuring_positions.hpp"
+#include "rigtwin/model/psd.hpp"
+#include "rigtwin/sim/catalogue_material.hpp"
+#include "rigtwin/sim/timestep.hpp"
+
+namespace rigtwin::twin {
+namespace {
+
+constexpr double cPi = std::numbers::pi;
+constexpr const auto& cPositions_m = model::cPaperPositionHeights_m;  // A, B, C (Sec. 4.1)
+/// Rayleigh fraction the softened modulus is fitted to (0.25 t_R of the smallest particle).
+constexpr double cRayleighFraction = 0.25;
+
+std::string num(double v) { return fmt::format("{:.12g}", v); }
+
+std::string list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+/// The DEM material of the powder: the base scene's first, else the catalogue's entry for the
+/// powder's material key (one record, sim/catalogue_material.hpp).
+sim::MaterialProps material_for(const db::Powder& p, const TwinOptions& o) {
+  if (o.base) {
+    if (o.base->materials.empty()) throw TwinError(Subject::base_scene, "the base scene has no [[materials]]");
+    return o.base->materials.front();
+  }
+  try {
+    return sim::catalogue_material(model::find_material(p.material_key));
+  } catch (const InputError& e) {
+    throw TwinError(Subject::powder, fmt::format("powder '{}' has material '{}', which the catalogue does not know "
+                                                 "({}); give the DEM material with a base scene ([[materials]])",
+                                                 p.name, p.material_key, e.what()));
+  }
+}
+
+std::string psd_toml(const db::Powder& p) {
+  switch (p.psd_kind) {
+    case db::PsdKind::mono: return fmt::format("kind = \"mono\"\ndiameter_m = {}\n", num(p.psd_diameter_m));
+    case db::PsdKind::gaussian:
+      return fmt::format("kind = \"gaussian\"\nmean_m = {}\nstd_m = {}\ncut_sigmas = 3\n", num(p.psd_mean_m),
+                         num(p.psd_std_m));
+    case db::PsdKind::lognormal:
+      return fmt::format("kind = \"lognormal\"\ngeometric_mean_m = {}\ngeometric_std = {}\ncut_sigmas = 3\n",
+                         num(p.psd_geometric_mean_m), num(p.psd_geometric_std));
+    case db::PsdKind::measured:
+      return fmt::format("kind = \"measured\"\ndiameter_m = {}\ncumulative_percent = {}\n", list(p.psd_table_diameter_m),
+                         list(p.psd_table_cumulative_percent));
+  }
+  return {};
+}
+
+}  // namespace
+
+model::SizeDistribution powder_distribution(const db::Powder& p) {
+  switch (p.psd_kind) {
+    case db::PsdKind::mono: return model::SizeDistribution::mono(p.psd_diameter_m);
+    case db::PsdKind::gaussian: return model::SizeDistribution::gaussian(p.psd_mean_m, p.psd_std_m);
+    case db::PsdKind::lognormal: return model::SizeDistribution::lognormal(p.psd_geometric_mean_m, p.psd_geometric_std);
+    case db::PsdKind::measured:
+      if (p.psd_table_diameter_m.size() < 2) {
+        throw TwinError(Subject::powder, fmt::format("powder '{}' has no particle size distribution (kind 'measured' without "
+                                               "a table); add one: rigtwin powder add --name NEW --psd measured "
+                                               "--table-um 10,20,30 --table-percent 0,50,100 (or --psd gaussian "
+                                               "--mean-um M --std-um S) and log the experiment with it",
+                                               p.name));
+      }
+      return model::SizeDistribution::measured(p.psd_table_diameter_m, p.psd_table_cumulative_percent);
+  }
+  throw TwinError(Subject::powder, "unknown PSD kind");
+}
+
+TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_height_m, double packing_before,
+                      const TwinOptions& o) {
+  TwinBed b;
+  b.powder_name = p.name;
+  b.container_name = c.name;
+  b.material_key = p.material_key;
+  b.particle_density_kg_m3 = p.particle_density_kg_m3;
+  const model::SizeDistribution psd = powder_distribution(p);
+  b.psd_toml = psd_toml(p);
+  // Moments from a large seeded sample (the twin draws from the same distribution).
+  const std::vector<double> d = psd.sample(20000, o.seed);
+  double d1 = 0.0, d3 = 0.0;
+  for (const double x : d) {
+    d1 += x;
+    d3 += x * x * x;
+  }
+  b.d_mean_m = d1 / static_cast<double>(d.size());
+  const double mean_d3 = d3 / static_cast<double>(d.size());
+  b.d_min_m = psd.min_m() > 0.0 ? psd.min_m() : *std::min_element(d.begin(), d.end());
+  b.d_max_m = psd.max_m() > 0.0 && std::isfinite(psd.max_m()) ? psd.max_m() : *std::max_element(d.begin(), d.end());
+  b.real_diameter_m = c.inner_diameter_m;
+  b.real_fill_height_m = fill_height_m;
+  b.packing_before = packing_before;
+
+  // Paper Sec. 4.1: the inner diameter must hold >= 20 particle radii, else the wall decides
+  // the packing. The real container must satisfy it before any scaling.
+  const double d_limit = o.min_radii_across * 0.5 * b.d_mean_m;
+  if (c.inner_diameter_m < d_limit) {
+    throw TwinError(Subject::container, fmt::format("container '{}' (inner diameter {:.3f} mm) is narrower than {:g} mean "
+                                              "particle radii of powder '{}' ({:.3f} mm): the bed cannot be "
+                                              "represented; use a wider container or a finer powder",
+                                              c.name, c.inner_diameter_m * 1e3, o.min_radii_across, p.name,
+                                              d_limit * 1e3));
+  }
+  // Particles in the real bed: phi_before V_bed / <pi d^3 / 6>; the twin keeps phi and shape.
+  const double v_particle = cPi / 6.0 * mean_d3;
+  const double n_real = packing_before * cPi / 4.0 * c.inner_diameter_m * c.inner_diameter_m * fill_height_m / v_particle;
+  double s = std::cbrt(static_cast<double>(o.target_particles) / n_real);
+  if (s * c.inner_diameter_m < d_limit) {
+    s = d_limit / c.inner_diameter_m;
+    b.notes.push_back(fmt::format("scale raised to keep the inner diameter at {:g} mean radii (paper Sec. 4.1)",
+                                  o.min_radii_across));
+  }
+  s = std::min(s, 1.0);
+  b.scale = s;
+  b.diameter_m = s * c.inner_diameter_m;
+  b.fill_height_m = s * fill_height_m;
+  b.particle_count = std::max<std::int64_t>(1, std::llround(n_real * s * s * s));
+  if (b.particle_count > o.max_particles) {
+    throw TwinError(Subject::bed_size, fmt::format("the scaled bed of powder '{}' in container '{}' needs {} particles "
+                                                    "(> the limit {}): the bed is {:.1f} diameters tall",
+                                                    p.name, c.name, b.particle_count, o.max_particles,
+                                                    fill_height_m / c.inner_diameter_m));
+  }
+  // Random insertion at 20 % solids needs ~3x the bed height; the side wall must be taller.
+  b.height_m = std::max(s * c.height_m, 4.0 * b.fill_height_m + 4.0 * b.d_max_m);
+  for (const double h : cPositions_m) b.slab_heights_m.push_back(s * h);
+  // Slabs of 3 d (the scene default) unless the scaled positions lie closer than that.
+  b.slab_thickness_m = std::min(
+      {3.0 * b.d_mean_m, 0.9 * s * (cPositions_m[1] - cPositions_m[0]), 2.0 * s * cPositions_m[0] - b.d_mean_m});
+  b.slab_thickness_m = std::max(b.slab_thickness_m, b.d_mean_m);
+  b.wall_margin_m = 2.0 * b.d_mean_m;
+  if (b.diameter_m / 2.0 - b.wall_margin_m < 2.0 * b.d_mean_m) b.wall_margin_m = 0.5 * (b.diameter_m / 2.0 - b.d_mean_m);
+
+  const sim::MaterialProps m = material_for(p, o);
+  b.youngs_modulus_real_pa = m.youngs_modulus_pa;
+  // The modulus whose Rayleigh time of the smallest particle is dt / 0.25.
+  const double y_fit = sim::youngs_modulus_for_rayleigh_time(o.dt_s / cRayleighFraction, 0.5 * b.d_min_m,
+                                                             p.particle_density_kg_m3, m.poisson_ratio);
+  b.youngs_modulus_pa = std::min(m.youngs_modulus_pa, y_fit);
+  // Surface energy scaled with the modulus so the JKR pull-off stays comparable:
+  // gamma_twin = gamma (Y_twin / Y)^(2/5) (reference-physics.md "Adhesion").
+  b.surface_energy_j_m2 = m.surface_energy_j_m2 * std::pow(b.youngs_modulus_pa / m.youngs_modulus_pa, 0.4);
+  if (b.youngs_modulus_pa < m.youngs_modulus_pa) {
+    b.notes.push_back(fmt::format("Young's modulus softened {:.3g} -> {:.3g} Pa so dt = {:g} s is 0.25 Rayleigh "
+                                  "times of the smallest particle ({:.1f} um); surface energy {:.3g} -> {:.3g} J/m2",
+                                  m.youngs_modulus_pa, b.youngs_modulus_pa, o.dt_s, b.d_min_m * 1e6,
+                                  m.surface_energy_j_m2, b.surface_energy_j_m2));
+  }
+  b.notes.push_back(fmt::format("container {:.2f} mm x {:.2f} mm bed scaled by {:.4g} to {:.3f} mm x {:.3f} mm "
+                                "({:.1f} mean radii across), {} particles; A/B/C at {:.3f}/{:.3f}/{:.3f} mm",
+                                c.inner_diameter_m * 1e3, fill_height_m * 1e3, s, b.diameter_m * 1e3,
+                                b.fill_height_m * 1e3, b.diameter_m / (0.5 * b.d_mean_m), b.particle_count,
+                                b.slab_heights_m[0] * 1e3, b.slab_heights_m[1] * 1e3, b.slab_heights_m[2] * 1e3));
+  return b;
+}
+
+namespace {
+
+std::string common_toml(const TwinBed& b, const TwinOptions& o, const std::string& name) {
+  std::ostringstream t;
+  db::Powder p;
+  p.material_key = b.material_key;
+  p.name = b.powder_name;
+  const sim::MaterialProps m = material_for(p, o);
+  t << "# rigtwin twin scene (docs/twin.md): " << name << "\n";
+  t << "[scene]\nname = " << quoted(name) << "\n\n";
+  t << "[[materials]]\nname = " << quoted(m.name + "-twin") << "\nyoungs_modulus_pa = " << num(b.youngs_modulus_pa)
+    << "\npoisson_ratio = " << num(m.poisson_ratio) << "\ndensity_kg_m3 = " << num(b.particle_density_kg_m3)
+    << "\nrestitution = " << num(m.restitution) << "\nfriction = " << num(m.friction)
+    << "\nrolling_friction = " << num(m.rolling_friction) << "\nsurface_energy_j_m2 = " << num(b.surface_energy_j_m2)
+    << "\nrolling_damping = " << num(m.rolling_damping) << "\n\n";
+  const sim::ContactModelChoice contact = o.base ? o.base->contact : sim::ContactModelChoice{};
+  t << "[contact]\nnormal = " << quoted(std::string(sim::to_string(contact.normal)))
+    << "\ntangential = " << quoted(std::string(sim::to_string(contact.tangential)))
+    << "\nrolling = " << quoted(std::string(sim::to_string(contact.rolling)))
+    << "\nadhesion = " << quoted(o.base ? std::string(sim::to_string(contact.adhesion)) : std::string("auto")) << "\n\n";
+  t << "[time_step]\nfixed_s = " << num(o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s)
+    << "\n\n";
+  t << "[container]\ndiameter_m = " << num(b.diameter_m) << "\nheight_m = " << num(b.height_m) << "\n\n";
+  return t.str();
+}
+
+std::string measure_toml(const TwinBed& b) {
+  return fmt::format("[measure]\nslab_heights_m = {}\nslab_thickness_m = {}\nwall_margin_m = {}\npeer_region = true\n"
+                     "bulk_eq8 = true\nprobe_radius_m = {}\n\n",
+                     list(b.slab_heights_m), num(b.slab_thickness_m), num(b.wall_margin_m), num(b.d_mean_m));
+}
+
+}  // namespace
+
+TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double ramp_s) {
+  // Eq. 15 under a C1 envelope e(t): (1 - cos(pi t / r)) / 2 over the first and the last ramp
+  // period r, 1 between. The container starts and ends at its rest position with zero velocity,
+  // so neither the start nor the return to rest (a wall jump of up to A otherwise) kicks the bed.
+  // 64 samples per period: the piecewise-linear velocity stays within 0.2 % of Eq. 16's.
+  TwinMotionSamples m;
+  const double step = 1.0 / (64.0 * a.frequency_hz);
+  const auto n = static_cast<std::size_t>(std::ceil(length_s / step));
+  for (std::size_t i = 0; i <= n; ++i) {
+    const double t = std::min(length_s, static_cast<double>(i) * step);
+    const double edge = std::min(t, length_s - t);
+    const double env = edge < ramp_s ? 0.5 * (1.0 - std::cos(cPi * edge / ramp_s)) : 1.0;
+    if (!m.times_s.empty() && !(t > m.times_s.back())) continue;  // times strictly increasing
+    m.times_s.push_back(t);
+    m.displacement_m.push_back(a.amplitude_m * env * std::sin(2.0 * cPi * a.frequency_hz * t + a.phase_rad));
+  }
+  m.displacement_m.back() = 0.0;
+  return m;
+}
+
+std::string settle_scene_toml(const TwinBed& b, const TwinOptions& o) {
+  std::ostringstream t;
+  t << common_toml(b, o, "settle " + b.powder_name + " in " + b.container_name + " (scaled)");
+  t << "[particles]\ncount = " << b.particle_count << "\n[particles.psd]\n" << b.psd_toml << "\n";
+  t << "[insertion]\nmethod = \"random\"\nseed = " << o.seed << "\nsolid_fraction = 0.2\n\n";
+  // Settled when the kinetic energy per particle is below 1e-6 of m g d of a mean particle.
+  const double m_mean = b.particle_density_kg_m3 * cPi / 6.0 * std::pow(b.d_mean_m, 3);
+  const double ke_stop = 1e-6 * static_cast<double>(b.particle_count) * m_mean * 9.81 * b.d_mean_m;
+  t << "[[stages]]\nkind = \"settle\"\nmax_time_s = " << num(o.settle_s) << "\nmin_time_s = " << num(0.3 * o.settle_s)
+    << "\nkinetic_energy_below_j = " << num(ke_stop) << "\ncheck_interval_s = " << num(o.settle_s / 30.0)
+    << "\ncheckpoint = \"settled.ckpt\"\n\n";
+  t << measure_toml(b);
+  t << "[output]\ndump = false\nvtk = true\n";
+  return t.str();
+}
+
+std::string vibrate_scene_toml(const TwinBed& b, const TwinOptions& o, const std::string& checkpoint_path,
+                               const std::vector<TwinAxis>& axes) {
+  if (axes.empty()) throw TwinError(Subject::vibration, "no axis moves");
+  double f_min = axes.front().frequency_hz;
+  for (const TwinAxis& a : axes) f_min = std::min(f_min, a.frequency_hz);
+  const double period = 1.0 / f_min;
+  // `cycles` periods plus one period of ramp in and one of ramp out, capped at max_vibration_s
+  // (never below the two ramps).
+  const double length_s = std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
+  std::ostringstream t;
+  std::string what = "vibrate " + b.powder_name + " in " + b.container_name + ":";
+  for (const TwinAxis& a : axes) what += fmt::format(" {} {:.4g} mm {:.4g} Hz", a.axis, a.amplitude_m * 1e3, a.frequency_hz);
+  t << common_toml(b, o, what);
+  t << "[insertion]\nmethod = \"checkpoint\"\npath = " << quoted(checkpoint_path) << "\nzero_velocities = true\n\n";
+  t << "[[stages]]\nkind = \"vibrate\"\nmax_time_s = " << num(length_s) << "\ncheck_interval_s = " << num(period / 4.0)
+    << "\n";
+  for (const TwinAxis& a : axes) {
+    const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
+    t << "[stages.motion." << a.axis << "]\nlaw = \"series\"\ntimes_s = " << list(m.times_s)
+      << "\ndisplacement_m = " << list(m.displacement_m) << "\n";
+  }
+  t << "\n[[stages]]\nkind = \"rest\"\nmax_time_s = " << num(o.rest_s) << "\ncheck_interval_s = " << num(o.rest_s / 2.0)
+    << "\n\n";
+  t << measure_toml(b);
+  t << "[output]\ndump = false\nvtk = true\n";
+  return t.str();
+}
+
+std::vector<std::string> twin_limitations(const TwinBed& b) {
+  return {
+      fmt::format("overburden: the bed is {:.3g} times shallower, so the pressure at A, B, C is that much lower "
+                  "than in the real container",
+                  1.0 / b.scale),
+      fmt::format("walls: {:.0f} mean radii across instead of {:.0f}; wall ordering reaches further into the bed",
+                  b.diameter_m / (0.5 * b.d_mean_m), b.real_diameter_m / (0.5 * b.d_mean_m)),
+      "duration: a few vibration cycles instead of the experiment's full time (convergence is reported)",
+      fmt::format("stiffness: Young's modulus {:.3g} Pa instead of {:.3g} Pa (larger overlaps, longer contacts)",
+                  b.youngs_modulus_pa, b.youngs_modulus_real_pa),
+      "the container is rigid and moves as one body: table rocking, container compliance, air and humidity are "
+      "not modelled; harmonics of the measured motion are left out (pure sines, Eq. 15)",
+  };
+}
+
+}  // namespace rigtwin::twin

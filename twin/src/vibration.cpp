@@ -1,0 +1,79 @@
+// The measured vibration of the carrying table (see vibration.hpp).
+#include "rigtwin/twin/vibration.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "rigtwin/model/channel_name.hpp"
+#include "rigtwin/db/sensor_runs.hpp"
+#include "rigtwin/twin/error.hpp"
+#include "rigtwin/model/error.hpp"
+
+namespace rigtwin::twin {
+
+std::vector<TwinAxis> MeasuredVibration::twin_axes() const {
+  std::vector<TwinAxis> out;
+  for (const MeasuredAxis& a : axes) {
+    if (!a.moves) continue;
+    const auto& f = a.estimate.fit;
+    out.push_back({a.axis, f.amplitude_m, f.frequency_hz, f.phase_rad});
+  }
+  return out;
+}
+
+MeasuredVibration measured_vibration(db::Connection& conn, const db::Experiment& e) {
+  std::optional<std::int64_t> run_id;
+  for (const auto& s : db::list_sensor_runs(conn)) {
+    if (s.experiment_id == e.id && s.status == db::RunStatus::complete) run_id = s.run_id;  // the latest
+  }
+  const std::string table(model::to_string(e.table));
+  if (!run_id) {
+    throw TwinError(Subject::experiment, fmt::format("experiment {} has no complete sensor run; record the {} table's "
+                                                 "vibration first: rigtwin daq record --db FILE --experiment {} "
+                                                 "--source serial:/dev/ttyUSB0?baud=115200 (or virtual:?channels={}.x,{}.z...)",
+                                                 e.id, table, e.id, table, table));
+  }
+  const db::SensorRunData run = db::load_sensor_run(conn, *run_id);
+  MeasuredVibration mv;
+  mv.run_id = *run_id;
+  const std::size_t nc = run.info.channels.size();
+  if (run.ticks.empty()) throw TwinError(Subject::experiment, fmt::format("sensor run {} holds no samples", *run_id));
+  mv.t_s = run.times_s();
+  std::string have;
+  for (std::size_t c = 0; c < nc; ++c) {
+    have += (c ? "," : "") + run.info.channels[c];
+    const auto ch = model::parse_channel_name(run.info.channels[c]);
+    if (!ch || ch->first != e.table) continue;
+    MeasuredAxis a;
+    a.channel = run.info.channels[c];
+    a.axis = model::to_string(ch->second).front();
+    a.y_m = run.channel_values_m(c);
+    try {
+      a.estimate = daq::estimate_vibration(mv.t_s, a.y_m);
+      const auto& f = a.estimate.fit;
+      // Drives the twin when clearly above the noise: A > 1 um and > 3 standard uncertainties.
+      a.moves = f.converged && f.frequency_hz > 0.0 && f.amplitude_m > 1e-6 && f.amplitude_m > 3.0 * f.amplitude_u_m;
+    } catch (const InputError& err) {
+      spdlog::warn("sensor run {} channel {}: {}", *run_id, a.channel, err.what());
+      continue;
+    }
+    mv.axes.push_back(std::move(a));
+  }
+  if (mv.axes.empty()) {
+    throw TwinError(Subject::experiment, fmt::format("sensor run {} of experiment {} has channels {} but none of the "
+                                                 "carrying table '{}' ({}.x, {}.y, {}.z) that can be analysed; "
+                                                 "record that table, or correct the experiment's --table",
+                                                 *run_id, e.id, have, table, table, table, table));
+  }
+  if (mv.twin_axes().empty()) {
+    throw TwinError(Subject::experiment, fmt::format("sensor run {}: no channel of the '{}' table vibrates (amplitudes "
+                                                 "at the noise level); nothing to drive the twin with",
+                                                 *run_id, table));
+  }
+  return mv;
+}
+
+}  // namespace rigtwin::twin

@@ -2,6 +2,7 @@
 // an interpolated measured series.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -106,6 +107,14 @@ double ContainerMotion::peak_speed() const {
     s2 += v * v;
   }
   return std::sqrt(s2);
+}
+double lowest_frequency_hz(const ContainerMotion& inMotion) noexcept {
+  double f = std::numeric_limits<double>::infinity();
+  for (const auto& a : inMotion.axes) {
+    if (const auto* s = std::get_if<SineMotion>(&a)) f = std::min(f, s->frequency_hz);
+    if (const auto* c = std::get_if<OneMinusCosMotion>(&a)) f = std::min(f, c->frequency_hz);
+  }
+  return f;
 }
 
 void ContainerMotion::validate(const char* inWhere) const {

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include "rigtwin/model/error.hpp"
@@ -236,11 +235,7 @@ StageSpec read_stage(TomlReader& t, const std::filesystem::path& base) {
     s.cycles = t.positive("cycles", "periods of the lowest frequency").value_or(0.0);
     s.density_tolerance = t.positive("density_tolerance", "change of packing fraction", true).value_or(0.0);
     s.density_window_cycles = t.positive("density_window_cycles", "periods").value_or(3.0);
-    double fmin = std::numeric_limits<double>::infinity();
-    for (const auto& a : s.motion.axes) {
-      if (const auto* sm = std::get_if<SineMotion>(&a)) fmin = std::min(fmin, sm->frequency_hz);
-      if (const auto* om = std::get_if<OneMinusCosMotion>(&a)) fmin = std::min(fmin, om->frequency_hz);
-    }
+    const double fmin = lowest_frequency_hz(s.motion);
     if (s.cycles > 0.0) {
       if (!std::isfinite(fmin)) t.fail("cycles", "cycles needs a periodic axis (sine or one_minus_cos); use max_time_s");
       if (s.max_time_s > 0.0) t.fail("cycles", "give cycles or max_time_s, not both");

@@ -23,6 +23,7 @@ struct MaterialProps {
   double rolling_friction = 0.0;      ///< mu_r
   double surface_energy_j_m2 = 0.0;   ///< gamma; work of adhesion of a like pair w = 2 gamma
   double rolling_damping = 0.3;       ///< EPSD viscous damping ratio eta_r (Ai et al. 2011)
+  friend bool operator==(const MaterialProps&, const MaterialProps&) = default;
 };
 
 /// Named mixing rules for the pair values that are not fixed by contact mechanics (Y*, G* always
@@ -40,6 +41,7 @@ struct MixingRules {
   /// Work of adhesion of an unlike pair: w = 2 mix(gamma_i, gamma_j) (geometric: Berthelot).
   MixingRule surface_energy = MixingRule::geometric;
   MixingRule rolling_damping = MixingRule::arithmetic;
+  friend bool operator==(const MixingRules&, const MixingRules&) = default;
 };
 
 enum class NormalModel {
@@ -79,6 +81,7 @@ struct ContactModelChoice {
   /// automatic adhesion: skip adhesion when the Bond number F_adh,max / (m g) of the smallest
   /// particle is below this.
   double auto_bond_threshold = 0.01;
+  friend bool operator==(const ContactModelChoice&, const ContactModelChoice&) = default;
 };
 
 /// A wall. Planes: `point` on the plane and unit `normal` pointing into the particle side.
@@ -103,12 +106,14 @@ struct TimeStepChoice {
   double rayleigh_fraction = 0.2;
   double hertz_steps = 30.0;
   double hertz_speed_m_s = 1.0;
+  friend bool operator==(const TimeStepChoice&, const TimeStepChoice&) = default;
 };
 
 struct StabilityLimits {
   double max_overlap_ratio = 0.2;    ///< overlap / smaller radius beyond which the run stops
   int check_every_steps = 50;        ///< kinetic energy / NaN check interval
   double energy_factor = 100.0;      ///< runaway: KE > factor * energy budget
+  friend bool operator==(const StabilityLimits&, const StabilityLimits&) = default;
 };
 
 struct EngineConfig {

@@ -11,7 +11,9 @@
 namespace rigtwin::sim {
 
 /// The axis does not move.
-struct NoMotion {};
+struct NoMotion {
+  friend bool operator==(const NoMotion&, const NoMotion&) = default;
+};
 
 /// Eq. 15-16: S = A r(tau) sin(2 pi f tau + phi), tau = t - start, with an optional C1 ramp
 /// r(tau) = (1 - cos(pi tau / ramp)) / 2 for tau < ramp (r = 1 without ramp). Before `start` the
@@ -22,6 +24,7 @@ struct SineMotion {
   double phase_rad = 0.0;
   double start_s = 0.0;
   double ramp_s = 0.0;
+  friend bool operator==(const SineMotion&, const SineMotion&) = default;
 };
 
 /// The peer scene S2 floor: S = A (1 - cos 2 pi f (t - start)), starting at rest at S = 0
@@ -30,6 +33,7 @@ struct OneMinusCosMotion {
   double amplitude_m = 0.0;
   double frequency_hz = 0.0;
   double start_s = 0.0;
+  friend bool operator==(const OneMinusCosMotion&, const OneMinusCosMotion&) = default;
 };
 
 /// A measured displacement time series, linearly interpolated (velocity = slope of the segment);
@@ -37,6 +41,7 @@ struct OneMinusCosMotion {
 struct SampledMotion {
   std::vector<double> times_s;
   std::vector<double> displacement_m;
+  friend bool operator==(const SampledMotion&, const SampledMotion&) = default;
 };
 
 using AxisMotion = std::variant<NoMotion, SineMotion, OneMinusCosMotion, SampledMotion>;
@@ -52,9 +57,13 @@ struct ContainerMotion {
   /// Throws rigtwin::InputError naming `inWhere` for negative amplitudes, non-positive
   /// frequencies or unsorted samples.
   void validate(const char* inWhere) const;
+  friend bool operator==(const ContainerMotion&, const ContainerMotion&) = default;
 };
 
 [[nodiscard]] double axis_displacement(const AxisMotion& inM, double inT);
 [[nodiscard]] double axis_velocity(const AxisMotion& inM, double inT);
+/// The lowest frequency of the periodic axes (sine, one_minus_cos) in Hz; +inf when no axis is
+/// periodic. A vibrate stage's `cycles` count periods of this frequency.
+[[nodiscard]] double lowest_frequency_hz(const ContainerMotion& inMotion) noexcept;
 
 }  // namespace rigtwin::sim

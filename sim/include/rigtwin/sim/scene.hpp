@@ -15,6 +15,7 @@
 #include "rigtwin/model/psd.hpp"
 #include "rigtwin/sim/config.hpp"
 #include "rigtwin/sim/motion.hpp"
+#include "rigtwin/sim/psd_equal.hpp"
 #include "rigtwin/sim/vec3.hpp"
 
 namespace rigtwin::sim {
@@ -26,6 +27,7 @@ struct ExplicitParticle {
   double diameter_m = 0.0;
   double density_kg_m3 = 0.0;    ///< 0: the material's density
   Vec3 position_m{}, velocity_m_s{}, angular_velocity_rad_s{};
+  friend bool operator==(const ExplicitParticle&, const ExplicitParticle&) = default;
 };
 
 struct ContainerSpec {
@@ -36,6 +38,7 @@ struct ContainerSpec {
   /// Which walls follow the motion: any of "side", "floor", "lid" (default: all: the rig moves
   /// the whole container). The peer S2 moves the floor alone.
   std::vector<std::string> moving_walls{"side", "floor", "lid"};
+  friend bool operator==(const ContainerSpec&, const ContainerSpec&) = default;
 };
 
 struct InsertionSpec {
@@ -57,6 +60,7 @@ struct InsertionSpec {
   /// data_file: material index per file type (file type k -> types[k-1]); default all 0.
   std::vector<std::uint32_t> type_materials;
   bool zero_velocities = false;      ///< checkpoint: start from positions only (peer S2)
+  friend bool operator==(const InsertionSpec&, const InsertionSpec&) = default;
 };
 
 struct ParticlesSpec {
@@ -65,6 +69,7 @@ struct ParticlesSpec {
   std::int64_t count = 0;                         ///< or
   double fill_mass_kg = 0.0;                      ///< particles until this mass is reached
   double density_kg_m3 = 0.0;                     ///< 0: the material's density
+  friend bool operator==(const ParticlesSpec&, const ParticlesSpec&) = default;
 };
 
 struct StageSpec {
@@ -86,6 +91,7 @@ struct StageSpec {
   bool zero_velocities = false;     ///< at the stage start (S2 starts from positions only)
   /// Write a checkpoint at the end of this stage (relative to the output folder).
   std::string checkpoint;
+  friend bool operator==(const StageSpec&, const StageSpec&) = default;
 };
 
 struct MeasureSpec {
@@ -97,6 +103,7 @@ struct MeasureSpec {
   bool bulk_eq8 = true;
   double probe_radius_m = 0.0;       ///< Eq. 8 gauge radius; 0: one mean diameter
   double contact_gap_m = 0.0;        ///< coordination from positions: gap tolerance; 0: 1e-3 d
+  friend bool operator==(const MeasureSpec&, const MeasureSpec&) = default;
 };
 
 struct OutputSpec {
@@ -107,8 +114,12 @@ struct OutputSpec {
   bool dump = true;
   bool vtk = true;
   bool final_state_csv = false;      ///< per-particle final state (explicit scenes)
+  friend bool operator==(const OutputSpec&, const OutputSpec&) = default;
 };
 
+/// operator== compares every field, `file` included (it names where the text came from: compare
+/// specs parsed under the same file name, as parse_scene(write_scene(s, base), s.file, base)).
+/// Paths compare as std::filesystem::path does, element by element ("a/./b" != "a/b").
 struct SceneSpec {
   std::filesystem::path file;        ///< the scene file (for messages and relative paths)
   std::string name;
@@ -129,6 +140,7 @@ struct SceneSpec {
   std::vector<StageSpec> stages;
   MeasureSpec measure;
   OutputSpec output;
+  friend bool operator==(const SceneSpec&, const SceneSpec&) = default;
 };
 
 /// Parses and validates a scene. Throws rigtwin::InputError("file:line: key.path", what was

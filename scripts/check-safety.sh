@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Static half of the security promises (docs/reliability.md), run by CTest (safety_check) and so
-# by CI. Fails, naming file:line, if first-party code (model sim daq db app):
+# by CI. Fails, naming file:line, if first-party code (model sim daq db record twin report app):
 #   1. runs a shell or another program (system, popen, exec*, posix_spawn, wordexp: no ~ or $
 #      expansion of paths either);
 #   2. opens a listening socket (listen, an Asio acceptor) — the tcp: source is a client;
@@ -9,7 +9,7 @@
 #      compile-time constant of our own. Values always go through bound parameters.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-read -r -a dirs <<< "${CHECK_SAFETY_DIRS:-model sim daq db app}"
+read -r -a dirs <<< "${CHECK_SAFETY_DIRS:-model sim daq db record twin report app}"
 fail=0
 report() { echo "check-safety: $1"; fail=1; }
 

@@ -4,11 +4,14 @@
 // checkpoint is settled again; the report is one self-contained page; CSV and VTK export work.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rigtwin/db/sensor_runs.hpp"
 #include "twin_fixture.hpp"
 
 namespace rigtwin::test {
@@ -152,6 +155,54 @@ TEST(CliTwin, BadInputNamesWhatIsMissingAndStoresNothing) {
   const auto scene = run_cli({"twin", "run", "--db", file, "--experiment", "1", "--scene", "/nonexistent/base.toml"});
   EXPECT_EQ(scene.exit_code, 2);
   EXPECT_NE(scene.err.find("--scene"), std::string::npos) << scene.err;
+}
+
+
+// One time origin for every reader of a sensor run (db::SensorRunData::times_s(): t = 0 at tick
+// 0). A run whose first tick is not 0 (a device clock that did not start with the run): the
+// phase `daq analyze --run` reports and the phase the twin stores for its motion are the same
+// number, and both equal the phase the signal was generated with at t = tick x resolution.
+TEST(CliTwin, ARunWhoseFirstTickIsNotZeroGivesTheSamePhaseToAnalyzeAndTwin) {
+  TempDir dir;
+  const std::string file = (dir.path / "lab.db").string();
+  make_twin_lab(file);
+  constexpr double cF = 21.5, cA = 0.3e-3, cPhiZ = 0.7, cPhiX = -0.4;
+  constexpr std::int64_t cFirstTick = 7340000;  // 7.34 s of device clock before the run began
+  std::int64_t run_id = 0;
+  {
+    db::Connection conn = db::open_database(file);
+    db::SensorRunInfo info;
+    info.source_uri = "test:offset-clock";
+    info.experiment_id = 1;
+    info.channels = {"top.x", "top.z"};
+    info.tick_resolution_s = 1e-6;
+    db::SensorRunWriter w(conn, info);
+    run_id = w.run_id();
+    for (std::int64_t i = 0; i < 3000; ++i) {  // 1.5 s at 2 kHz
+      const std::int64_t tick = cFirstTick + 500 * i;
+      const double t = static_cast<double>(tick) * 1e-6;
+      const double v[2] = {cA * std::sin(2.0 * std::numbers::pi * cF * t + cPhiX), cA * std::sin(2.0 * std::numbers::pi * cF * t + cPhiZ)};
+      w.append(tick, v);
+    }
+    w.finish(db::RunStatus::complete);
+  }
+  const auto an = run_cli({"daq", "analyze", "--db", file, "--run", std::to_string(run_id), "--json"});
+  ASSERT_EQ(an.exit_code, 0) << an.err;
+  const auto aj = nlohmann::json::parse(an.out);
+  double analyze_phi_z = 1e9;
+  for (const auto& c : aj["channels"]) {
+    if (c["channel"] == "top.z") analyze_phi_z = c["phase_rad"].get<double>();
+  }
+  EXPECT_NEAR(std::remainder(analyze_phi_z - cPhiZ, 2.0 * std::numbers::pi), 0.0, 1e-3);
+  const auto tw = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_twin_flags()));
+  ASSERT_EQ(tw.exit_code, 0) << tw.err;
+  const auto tj = nlohmann::json::parse(tw.out);
+  ASSERT_EQ(tj["sensor_run_id"].get<std::int64_t>(), run_id);
+  double twin_phi_z = -1e9;
+  for (const auto& m : tj["motion"]) {
+    if (m["axis"] == "z") twin_phi_z = m["phase_rad"].get<double>();
+  }
+  EXPECT_NEAR(twin_phi_z, analyze_phi_z, 1e-9);
 }
 
 }  // namespace

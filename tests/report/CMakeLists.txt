@@ -3,5 +3,5 @@
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 rigtwin_add_test(test_report SOURCES ${TEST_SOURCES} DEPS rigtwin::report LABELS "unit;report")
 if(TARGET test_report)
-  target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)  # run_cli.hpp: TempDir
+  target_compile_definitions(test_report PRIVATE RIGTWIN_BUILD_DIR="${PROJECT_BINARY_DIR}")
 endif()

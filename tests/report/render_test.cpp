@@ -171,7 +171,8 @@ rt::ReportData example_data() {
   return d;
 }
 
-std::filesystem::path build_dir() { return std::filesystem::path(RIGTWIN_BINARY).parent_path(); }
+/// The build folder (the pages land where the browser test and a person look for them).
+std::filesystem::path build_dir() { return std::filesystem::path(RIGTWIN_BUILD_DIR); }
 
 }  // namespace
 

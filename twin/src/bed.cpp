@@ -21,7 +21,7 @@ SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx
                                     const db::Container& container, const TwinBed& bed, const TwinOptions& o) {
   SettledBedHandle h;
   h.bed = bed;
-  const std::string text = settle_scene_toml(bed, o);
+  const std::string text = scene_text(settle_scene(bed, o), ctx.base_dir);
   const std::string hash = db::content_hash({"settle", text, ctx.code_version});
   if (const std::optional<db::SettledBed> stored = db::find_settled_bed(conn, hash)) {
     const fs::path file = ctx.base_dir / stored->checkpoint_path;

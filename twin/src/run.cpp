@@ -21,7 +21,7 @@ PreparedRun prepare_run(const TwinContext& ctx, const SettledBedHandle& bed, con
                         const TwinRunRequest& q) {
   PreparedRun p;
   p.request = q;
-  p.scene_text = vibrate_scene_toml(bed.bed, o, bed.checkpoint_path, q.axes);
+  p.scene_text = scene_text(vibrate_scene(bed.bed, o, ctx.base_dir, bed.checkpoint_path, q.axes), ctx.base_dir);
   p.content_hash = db::content_hash({db::to_string(q.kind), p.scene_text, ctx.code_version,
                                      q.experiment_id ? std::to_string(*q.experiment_id) : std::string("-"),
                                      q.series_name});

@@ -6,12 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <numeric>
-#include <sstream>
 
 #include "rigtwin/twin/error.hpp"
 #include "rigtwin/model/material.hpp"
 #include "rigtwin/model/measuring_positions.hpp"
+#include "rigtwin/model/number_text.hpp"
 #include "rigtwin/model/psd.hpp"
 #include "rigtwin/sim/catalogue_material.hpp"
 #include "rigtwin/sim/timestep.hpp"
@@ -23,23 +22,6 @@ constexpr double cPi = std::numbers::pi;
 constexpr const auto& cPositions_m = model::cPaperPositionHeights_m;  // A, B, C (Sec. 4.1)
 /// Rayleigh fraction the softened modulus is fitted to (0.25 t_R of the smallest particle).
 constexpr double cRayleighFraction = 0.25;
-
-std::string num(double v) { return fmt::format("{:.12g}", v); }
-
-std::string list(const std::vector<double>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
-  return s + "]";
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "\"";
-}
 
 /// The DEM material of the powder: the base scene's first, else the catalogue's entry for the
 /// powder's material key (one record, sim/catalogue_material.hpp).
@@ -57,20 +39,36 @@ sim::MaterialProps material_for(const db::Powder& p, const TwinOptions& o) {
   }
 }
 
-std::string psd_toml(const db::Powder& p) {
+}  // namespace
+
+double stored_value(double v) {
+  return model::parse_number(fmt::format("{:.12g}", v)).value_or(v);  // locale-independent
+}
+
+namespace {
+
+std::vector<double> stored_values(const std::vector<double>& v) {
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (const double x : v) out.push_back(stored_value(x));
+  return out;
+}
+
+/// The powder's distribution with its parameters as the scene stores them, truncated at 3
+/// standard deviations (the twin's rule for Gaussian and log-normal powders).
+model::SizeDistribution stored_distribution(const db::Powder& p) {
   switch (p.psd_kind) {
-    case db::PsdKind::mono: return fmt::format("kind = \"mono\"\ndiameter_m = {}\n", num(p.psd_diameter_m));
+    case db::PsdKind::mono: return model::SizeDistribution::mono(stored_value(p.psd_diameter_m));
     case db::PsdKind::gaussian:
-      return fmt::format("kind = \"gaussian\"\nmean_m = {}\nstd_m = {}\ncut_sigmas = 3\n", num(p.psd_mean_m),
-                         num(p.psd_std_m));
+      return model::SizeDistribution::gaussian(stored_value(p.psd_mean_m), stored_value(p.psd_std_m), 3.0);
     case db::PsdKind::lognormal:
-      return fmt::format("kind = \"lognormal\"\ngeometric_mean_m = {}\ngeometric_std = {}\ncut_sigmas = 3\n",
-                         num(p.psd_geometric_mean_m), num(p.psd_geometric_std));
+      return model::SizeDistribution::lognormal(stored_value(p.psd_geometric_mean_m),
+                                                stored_value(p.psd_geometric_std), 3.0);
     case db::PsdKind::measured:
-      return fmt::format("kind = \"measured\"\ndiameter_m = {}\ncumulative_percent = {}\n", list(p.psd_table_diameter_m),
-                         list(p.psd_table_cumulative_percent));
+      return model::SizeDistribution::measured(stored_values(p.psd_table_diameter_m),
+                                               stored_values(p.psd_table_cumulative_percent));
   }
-  return {};
+  throw TwinError(Subject::powder, "unknown PSD kind");
 }
 
 }  // namespace
@@ -101,7 +99,7 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
   b.material_key = p.material_key;
   b.particle_density_kg_m3 = p.particle_density_kg_m3;
   const model::SizeDistribution psd = powder_distribution(p);
-  b.psd_toml = psd_toml(p);
+  b.psd = stored_distribution(p);
   // Moments from a large seeded sample (the twin draws from the same distribution).
   const std::vector<double> d = psd.sample(20000, o.seed);
   double d1 = 0.0, d3 = 0.0;
@@ -172,6 +170,11 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
                                   m.youngs_modulus_pa, b.youngs_modulus_pa, o.dt_s, b.d_min_m * 1e6,
                                   m.surface_energy_j_m2, b.surface_energy_j_m2));
   }
+  b.material = m;
+  b.material.name = m.name + "-twin";
+  b.material.youngs_modulus_pa = b.youngs_modulus_pa;
+  b.material.surface_energy_j_m2 = b.surface_energy_j_m2;
+  b.material.density_kg_m3 = p.particle_density_kg_m3;
   b.notes.push_back(fmt::format("container {:.2f} mm x {:.2f} mm bed scaled by {:.4g} to {:.3f} mm x {:.3f} mm "
                                 "({:.1f} mean radii across), {} particles; A/B/C at {:.3f}/{:.3f}/{:.3f} mm",
                                 c.inner_diameter_m * 1e3, fill_height_m * 1e3, s, b.diameter_m * 1e3,
@@ -180,39 +183,6 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
   return b;
 }
 
-namespace {
-
-std::string common_toml(const TwinBed& b, const TwinOptions& o, const std::string& name) {
-  std::ostringstream t;
-  db::Powder p;
-  p.material_key = b.material_key;
-  p.name = b.powder_name;
-  const sim::MaterialProps m = material_for(p, o);
-  t << "# rigtwin twin scene (docs/twin.md): " << name << "\n";
-  t << "[scene]\nname = " << quoted(name) << "\n\n";
-  t << "[[materials]]\nname = " << quoted(m.name + "-twin") << "\nyoungs_modulus_pa = " << num(b.youngs_modulus_pa)
-    << "\npoisson_ratio = " << num(m.poisson_ratio) << "\ndensity_kg_m3 = " << num(b.particle_density_kg_m3)
-    << "\nrestitution = " << num(m.restitution) << "\nfriction = " << num(m.friction)
-    << "\nrolling_friction = " << num(m.rolling_friction) << "\nsurface_energy_j_m2 = " << num(b.surface_energy_j_m2)
-    << "\nrolling_damping = " << num(m.rolling_damping) << "\n\n";
-  const sim::ContactModelChoice contact = o.base ? o.base->contact : sim::ContactModelChoice{};
-  t << "[contact]\nnormal = " << quoted(std::string(sim::to_string(contact.normal)))
-    << "\ntangential = " << quoted(std::string(sim::to_string(contact.tangential)))
-    << "\nrolling = " << quoted(std::string(sim::to_string(contact.rolling)))
-    << "\nadhesion = " << quoted(o.base ? std::string(sim::to_string(contact.adhesion)) : std::string("auto")) << "\n\n";
-  t << "[time_step]\nfixed_s = " << num(o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s)
-    << "\n\n";
-  t << "[container]\ndiameter_m = " << num(b.diameter_m) << "\nheight_m = " << num(b.height_m) << "\n\n";
-  return t.str();
-}
-
-std::string measure_toml(const TwinBed& b) {
-  return fmt::format("[measure]\nslab_heights_m = {}\nslab_thickness_m = {}\nwall_margin_m = {}\npeer_region = true\n"
-                     "bulk_eq8 = true\nprobe_radius_m = {}\n\n",
-                     list(b.slab_heights_m), num(b.slab_thickness_m), num(b.wall_margin_m), num(b.d_mean_m));
-}
-
-}  // namespace
 
 TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double ramp_s) {
   // Eq. 15 under a C1 envelope e(t): (1 - cos(pi t / r)) / 2 over the first and the last ramp
@@ -232,50 +202,6 @@ TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double
   }
   m.displacement_m.back() = 0.0;
   return m;
-}
-
-std::string settle_scene_toml(const TwinBed& b, const TwinOptions& o) {
-  std::ostringstream t;
-  t << common_toml(b, o, "settle " + b.powder_name + " in " + b.container_name + " (scaled)");
-  t << "[particles]\ncount = " << b.particle_count << "\n[particles.psd]\n" << b.psd_toml << "\n";
-  t << "[insertion]\nmethod = \"random\"\nseed = " << o.seed << "\nsolid_fraction = 0.2\n\n";
-  // Settled when the kinetic energy per particle is below 1e-6 of m g d of a mean particle.
-  const double m_mean = b.particle_density_kg_m3 * cPi / 6.0 * std::pow(b.d_mean_m, 3);
-  const double ke_stop = 1e-6 * static_cast<double>(b.particle_count) * m_mean * 9.81 * b.d_mean_m;
-  t << "[[stages]]\nkind = \"settle\"\nmax_time_s = " << num(o.settle_s) << "\nmin_time_s = " << num(0.3 * o.settle_s)
-    << "\nkinetic_energy_below_j = " << num(ke_stop) << "\ncheck_interval_s = " << num(o.settle_s / 30.0)
-    << "\ncheckpoint = \"settled.ckpt\"\n\n";
-  t << measure_toml(b);
-  t << "[output]\ndump = false\nvtk = true\n";
-  return t.str();
-}
-
-std::string vibrate_scene_toml(const TwinBed& b, const TwinOptions& o, const std::string& checkpoint_path,
-                               const std::vector<TwinAxis>& axes) {
-  if (axes.empty()) throw TwinError(Subject::vibration, "no axis moves");
-  double f_min = axes.front().frequency_hz;
-  for (const TwinAxis& a : axes) f_min = std::min(f_min, a.frequency_hz);
-  const double period = 1.0 / f_min;
-  // `cycles` periods plus one period of ramp in and one of ramp out, capped at max_vibration_s
-  // (never below the two ramps).
-  const double length_s = std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
-  std::ostringstream t;
-  std::string what = "vibrate " + b.powder_name + " in " + b.container_name + ":";
-  for (const TwinAxis& a : axes) what += fmt::format(" {} {:.4g} mm {:.4g} Hz", a.axis, a.amplitude_m * 1e3, a.frequency_hz);
-  t << common_toml(b, o, what);
-  t << "[insertion]\nmethod = \"checkpoint\"\npath = " << quoted(checkpoint_path) << "\nzero_velocities = true\n\n";
-  t << "[[stages]]\nkind = \"vibrate\"\nmax_time_s = " << num(length_s) << "\ncheck_interval_s = " << num(period / 4.0)
-    << "\n";
-  for (const TwinAxis& a : axes) {
-    const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
-    t << "[stages.motion." << a.axis << "]\nlaw = \"series\"\ntimes_s = " << list(m.times_s)
-      << "\ndisplacement_m = " << list(m.displacement_m) << "\n";
-  }
-  t << "\n[[stages]]\nkind = \"rest\"\nmax_time_s = " << num(o.rest_s) << "\ncheck_interval_s = " << num(o.rest_s / 2.0)
-    << "\n\n";
-  t << measure_toml(b);
-  t << "[output]\ndump = false\nvtk = true\n";
-  return t.str();
 }
 
 std::vector<std::string> twin_limitations(const TwinBed& b) {

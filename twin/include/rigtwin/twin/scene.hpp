@@ -9,12 +9,15 @@
 // Section 4.1). The modulus is softened so that the time step fits 0.25 Rayleigh times of the
 // smallest particle (the peers' practice; surface energy scaled with it).
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/simulations.hpp"
+#include "rigtwin/model/psd.hpp"
+#include "rigtwin/sim/config.hpp"
 #include "rigtwin/sim/scene.hpp"
 
 namespace rigtwin::twin {
@@ -38,7 +41,12 @@ struct TwinBed {
   std::string powder_name, container_name, material_key;
   double particle_density_kg_m3 = 0.0;
   double d_mean_m = 0.0, d_min_m = 0.0, d_max_m = 0.0;
-  std::string psd_toml;                  ///< the [particles.psd] table
+  /// The size distribution the scene draws from, its parameters as the scene stores them
+  /// (stored_value()); the moments above come from the powder's own.
+  std::optional<model::SizeDistribution> psd;
+  /// The twin's DEM material: the catalogue's entry for the powder (or the base scene's first
+  /// material) with the softened modulus, the scaled surface energy and the powder's density.
+  sim::MaterialProps material;
   double youngs_modulus_real_pa = 0.0;   ///< catalogue
   double youngs_modulus_pa = 0.0;        ///< twin (softened)
   double surface_energy_j_m2 = 0.0;      ///< twin (scaled with the modulus)
@@ -76,13 +84,24 @@ struct TwinMotionSamples {
 [[nodiscard]] TwinBed plan_twin_bed(const db::Powder& powder, const db::Container& container,
                                     double fill_height_m, double packing_before, const TwinOptions& options);
 
-/// The settle scene: random insertion, settle, checkpoint "settled.ckpt".
-[[nodiscard]] std::string settle_scene_toml(const TwinBed& bed, const TwinOptions& options);
-/// The vibration scene: the settled bed from `checkpoint_path` (relative to the scene's base
-/// folder), a vibrate stage driving each axis with twin_motion_samples (one period of ramp in and
-/// out around `cycles` periods), a rest, measurements at A, B, C and Eq. 8.
-[[nodiscard]] std::string vibrate_scene_toml(const TwinBed& bed, const TwinOptions& options,
-                                             const std::string& checkpoint_path, const std::vector<TwinAxis>& axes);
+/// A derived value as the twin's scene stores it: rounded to 12 significant digits. Scaled sizes,
+/// the softened modulus and the motion samples are computed in full precision and then stored at
+/// 12 digits, as the scene text has always held them (readable stored scenes, and DEM runs that
+/// are bit for bit those of earlier versions for the same inputs).
+[[nodiscard]] double stored_value(double inValue);
+
+/// The settle scene: random insertion, settle, checkpoint "settled.ckpt". Built as a typed
+/// sim::SceneSpec; its text (sim::write_scene) is the stored scene and the content-hash input.
+[[nodiscard]] sim::SceneSpec settle_scene(const TwinBed& bed, const TwinOptions& options);
+/// The vibration scene: the settled bed from `checkpoint_path` (relative to `base_dir`), a
+/// vibrate stage driving each axis with twin_motion_samples (one period of ramp in and out
+/// around `cycles` periods), a rest, measurements at A, B, C and Eq. 8. Throws
+/// TwinError(vibration) when no axis moves.
+[[nodiscard]] sim::SceneSpec vibrate_scene(const TwinBed& bed, const TwinOptions& options,
+                                           const std::filesystem::path& base_dir, const std::string& checkpoint_path,
+                                           const std::vector<TwinAxis>& axes);
+/// The scene as text: sim::write_scene with paths relative to `base_dir`.
+[[nodiscard]] std::string scene_text(const sim::SceneSpec& scene, const std::filesystem::path& base_dir);
 
 /// What the scaled twin cannot represent (docs/twin.md), for the report and --json.
 [[nodiscard]] std::vector<std::string> twin_limitations(const TwinBed& bed);

@@ -1,0 +1,129 @@
+// The twin's scenes as typed sim::SceneSpec (see scene.hpp; docs/twin.md "Scaling rule"). The
+// twin never spells a scene key: it fills the spec, sim::write_scene writes the stored text, and
+// that text is what runs (parse_scene(write_scene(s)) == s, tests/twin/scene_spec_test.cpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "rigtwin/sim/scene_writer.hpp"
+#include "rigtwin/twin/error.hpp"
+#include "rigtwin/twin/scene.hpp"
+
+namespace rigtwin::twin {
+namespace {
+
+std::vector<double> stored(const std::vector<double>& v) {
+  std::vector<double> out;
+  out.reserve(v.size());
+  for (const double x : v) out.push_back(stored_value(x));
+  return out;
+}
+
+/// What both scenes share: name, the twin's material (walls of the same), the contact model and
+/// time step (the base scene's when given), the scaled container, the A/B/C measurement and the
+/// outputs.
+sim::SceneSpec common_scene(const TwinBed& b, const TwinOptions& o, const std::string& name) {
+  sim::SceneSpec s;
+  s.name = name;
+  sim::MaterialProps m = b.material;
+  m.youngs_modulus_pa = stored_value(m.youngs_modulus_pa);
+  m.poisson_ratio = stored_value(m.poisson_ratio);
+  m.density_kg_m3 = stored_value(m.density_kg_m3);
+  m.restitution = stored_value(m.restitution);
+  m.friction = stored_value(m.friction);
+  m.rolling_friction = stored_value(m.rolling_friction);
+  m.surface_energy_j_m2 = stored_value(m.surface_energy_j_m2);
+  m.rolling_damping = stored_value(m.rolling_damping);
+  s.materials = {m};
+  s.wall_material = m;  // the container is of the powder's material (as the peers' walls)
+  if (o.base) {
+    s.contact = o.base->contact;
+  } else {
+    s.contact.adhesion = sim::AdhesionModel::automatic;  // adhesion where the Bond number calls for it
+  }
+  s.time_step.fixed_s = stored_value(o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s);
+  s.container.diameter_m = stored_value(b.diameter_m);
+  s.container.height_m = stored_value(b.height_m);
+  s.measure.slab_heights_m = stored(b.slab_heights_m);
+  s.measure.slab_thickness_m = stored_value(b.slab_thickness_m);
+  s.measure.wall_margin_m = stored_value(b.wall_margin_m);
+  s.measure.peer_region = true;
+  s.measure.bulk_eq8 = true;
+  s.measure.probe_radius_m = stored_value(b.d_mean_m);
+  s.output.dump = false;
+  s.output.vtk = true;
+  return s;
+}
+
+}  // namespace
+
+sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
+  sim::SceneSpec s = common_scene(b, o, "settle " + b.powder_name + " in " + b.container_name + " (scaled)");
+  s.file = "settle.toml";
+  s.particles.material = 0;
+  s.particles.psd = b.psd;
+  s.particles.count = b.particle_count;
+  s.insertion.method = sim::InsertionSpec::Method::random;
+  s.insertion.seed = o.seed;
+  s.insertion.solid_fraction = 0.2;
+  // Settled when the kinetic energy per particle is below 1e-6 of m g d of a mean particle.
+  const double m_mean = b.particle_density_kg_m3 * std::numbers::pi / 6.0 * std::pow(b.d_mean_m, 3);
+  const double ke_stop = 1e-6 * static_cast<double>(b.particle_count) * m_mean * 9.81 * b.d_mean_m;
+  sim::StageSpec settle;
+  settle.kind = sim::StageSpec::Kind::settle;
+  settle.name = "settle";
+  settle.max_time_s = stored_value(o.settle_s);
+  settle.min_time_s = stored_value(0.3 * o.settle_s);
+  settle.kinetic_energy_below_j = stored_value(ke_stop);
+  settle.check_interval_s = stored_value(o.settle_s / 30.0);
+  settle.checkpoint = "settled.ckpt";
+  s.stages = {settle};
+  return s;
+}
+
+sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::filesystem::path& base_dir,
+                             const std::string& checkpoint_path, const std::vector<TwinAxis>& axes) {
+  if (axes.empty()) throw TwinError(Subject::vibration, "no axis moves");
+  double f_min = axes.front().frequency_hz;
+  for (const TwinAxis& a : axes) f_min = std::min(f_min, a.frequency_hz);
+  if (!(f_min > 0.0) || !std::isfinite(f_min)) {
+    throw TwinError(Subject::vibration, fmt::format("every moving axis needs a frequency > 0, got {} Hz", f_min));
+  }
+  const double period = 1.0 / f_min;
+  // `cycles` periods plus one period of ramp in and one of ramp out, capped at max_vibration_s
+  // (never below the two ramps).
+  const double length_s = std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
+  std::string what = "vibrate " + b.powder_name + " in " + b.container_name + ":";
+  for (const TwinAxis& a : axes) what += fmt::format(" {} {:.4g} mm {:.4g} Hz", a.axis, a.amplitude_m * 1e3, a.frequency_hz);
+  sim::SceneSpec s = common_scene(b, o, what);
+  s.file = "twin.toml";
+  s.insertion.method = sim::InsertionSpec::Method::checkpoint;
+  s.insertion.path = base_dir / checkpoint_path;
+  s.insertion.zero_velocities = true;
+  sim::StageSpec vib;
+  vib.kind = sim::StageSpec::Kind::vibrate;
+  vib.name = "vibrate";
+  vib.max_time_s = stored_value(length_s);
+  vib.check_interval_s = stored_value(period / 4.0);
+  for (const TwinAxis& a : axes) {
+    const std::size_t k = static_cast<std::size_t>(a.axis - 'x');
+    if (a.axis < 'x' || a.axis > 'z') throw TwinError(Subject::vibration, fmt::format("unknown axis '{}'", a.axis));
+    const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
+    vib.motion.axes[k] = sim::SampledMotion{stored(m.times_s), stored(m.displacement_m)};
+  }
+  sim::StageSpec rest;
+  rest.kind = sim::StageSpec::Kind::rest;
+  rest.name = "rest";
+  rest.max_time_s = stored_value(o.rest_s);
+  rest.check_interval_s = stored_value(o.rest_s / 2.0);
+  s.stages = {vib, rest};
+  return s;
+}
+
+std::string scene_text(const sim::SceneSpec& scene, const std::filesystem::path& base_dir) {
+  return "# rigtwin twin scene (docs/twin.md); written by sim::write_scene\n" + sim::write_scene(scene, base_dir);
+}
+
+}  // namespace rigtwin::twin

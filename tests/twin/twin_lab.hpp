@@ -5,6 +5,7 @@
 // experiment with Eq. 8 heights, synthetic sensor runs written with db::SensorRunWriter, and a
 // settled bed made once per test process and copied into each test's own folder.
 #include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
 #include <stdlib.h>
 
 #include <cmath>
@@ -22,11 +23,18 @@
 #include "rigtwin/db/sqlite.hpp"
 #include "rigtwin/twin/bed.hpp"
 #include "rigtwin/twin/context.hpp"
+#include "rigtwin/twin/run.hpp"
 #include "rigtwin/twin/scene.hpp"
 
 namespace rigtwin::test {
 
 namespace fs = std::filesystem;
+
+/// The DEM core and the twin log every stage at info; the tests keep warnings and errors only.
+inline const bool cQuietLogs = [] {
+  spdlog::set_level(spdlog::level::warn);
+  return true;
+}();
 
 /// A fresh temporary directory removed at scope exit.
 struct LabDir {
@@ -69,7 +77,7 @@ inline db::Container lab_container() {
   return c;
 }
 
-/// An experiment of steel300 in c30 with ten heights 10.000 .. 10.009 mm before vibration.
+/// An experiment of steel300 in c30 with ten heights 10.00 .. 10.09 mm before vibration.
 inline std::int64_t add_lab_experiment(db::Connection& conn, db::CarryingTable table = db::CarryingTable::top,
                                        double mass_kg = cLabMass_kg, const std::string& note = {}) {
   db::ExperimentInput in;
@@ -94,6 +102,19 @@ inline void make_lab(db::Connection& conn) {
   db::add_powder(conn, lab_powder());
   db::add_container(conn, lab_container());
   add_lab_experiment(conn);
+}
+
+/// A vibration of the lab's bed on one axis.
+inline twin::TwinRunRequest lab_request(char axis, double amplitude_m, double frequency_hz,
+                                        db::SimulationKind kind = db::SimulationKind::sweep,
+                                        const std::string& series = "lab") {
+  twin::TwinRunRequest q;
+  q.kind = kind;
+  q.powder_id = 1;
+  q.container_id = 1;
+  q.series_name = series;
+  q.axes = {{axis, amplitude_m, frequency_hz, 0.0}};
+  return q;
 }
 
 /// The twin options that keep a run to seconds (like `--particles 150 --cycles 1`).
@@ -170,7 +191,7 @@ class SettledLab {
   SettledLab() : mDir(std::make_unique<LabDir>()) {
     const fs::path& tpl = template_dir();
     fs::copy(tpl, mDir->path, fs::copy_options::recursive);
-    mConn = std::make_unique<db::Connection>(db::open_database(db_file().string()));
+    reopen();
     mBed = settle(*mConn, context());  // found stored: reused, no DEM run
   }
   [[nodiscard]] const fs::path& dir() const { return mDir->path; }
@@ -178,6 +199,9 @@ class SettledLab {
   [[nodiscard]] db::Connection& conn() { return *mConn; }
   [[nodiscard]] twin::TwinContext context() const { return lab_context(mDir->path); }
   [[nodiscard]] const twin::SettledBedHandle& bed() const { return mBed; }
+  /// Closes the connection (the file stays); reopen() opens it again.
+  void close() { mConn.reset(); }
+  void reopen() { mConn = std::make_unique<db::Connection>(db::open_database(db_file().string())); }
 
   /// Plans and ensures the shared bed of the lab's powder in its container.
   static twin::SettledBedHandle settle(db::Connection& conn, const twin::TwinContext& ctx) {

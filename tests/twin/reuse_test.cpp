@@ -5,7 +5,10 @@
 // of the small lab (a few hundred particles, one period at 40 Hz).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <algorithm>
 #include <fstream>
 #include <numbers>
@@ -120,7 +123,7 @@ TEST(TwinRunHash, ChangesWithSeriesExperimentKindAndCodeVersionOnly) {
                   .second);
 }
 
-TEST(TwinRunHash, RequestWithoutAxesIsRefused) {
+TEST(TwinPrepareRun, RequestWithoutAxesIsRefused) {
   SettledLab lab;
   TwinRunRequest q = lab_request('z', 0.3e-3, 40.0);
   q.axes.clear();
@@ -130,6 +133,32 @@ TEST(TwinRunHash, RequestWithoutAxesIsRefused) {
   } catch (const TwinError& e) {
     EXPECT_EQ(e.subject(), Subject::vibration);
   }
+}
+
+// An axis with f = 0 does not move (Eq. 15: S = A sin(phi) is a constant) and has no period to
+// size the vibration by; prepare_run must refuse it like a request without axes. It hangs
+// today: the period 1/f is inf, so the motion's sample step 1/(64 f) is inf and the count
+// ceil(length / step) = ceil(inf / inf) = NaN, cast to size_t (undefined behaviour; in practice
+// ~1e19), and twin_motion_samples (twin/src/scene.cpp) loops that often. Run in a child with a 3 s
+// alarm, so the hang fails this test instead of stalling the suite.
+TEST(TwinPrepareRun, AxisWithZeroFrequencyIsRefusedNotHung) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  SettledLab lab;
+  const TwinRunRequest q = lab_request('z', 0.3e-3, 0.0);
+  EXPECT_EXIT(
+      {
+        ::alarm(3);
+        int code = 1;  // prepared: not refused
+        try {
+          (void)prepare_run(lab.context(), lab.bed(), small_options(), q);
+        } catch (const TwinError& e) {
+          code = e.subject() == Subject::vibration ? 0 : 2;
+        } catch (...) {
+          code = 3;
+        }
+        std::_Exit(code);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 /// One twin run of experiment 1 stored by run_twin, shared by the tests below.

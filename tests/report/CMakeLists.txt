@@ -4,4 +4,6 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 rigtwin_add_test(test_report SOURCES ${TEST_SOURCES} DEPS rigtwin::report LABELS "unit;report")
 if(TARGET test_report)
   target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)  # run_cli.hpp: TempDir
+  # render_test.cpp writes its example page beside the binary (build_dir()), as test_app did.
+  target_compile_definitions(test_report PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>")
 endif()

@@ -1,9 +1,9 @@
 # The report in-process (rigtwin::report): renderers on hand-made ReportData (SVG, figures,
 # tables, the page) and the query on a real SQLite file.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-rigtwin_add_test(test_report SOURCES ${TEST_SOURCES} DEPS rigtwin::report LABELS "unit;report")
+rigtwin_add_test(test_report SOURCES ${TEST_SOURCES} DEPS rigtwin::report spdlog::spdlog LABELS "unit;report")
 if(TARGET test_report)
-  target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)  # run_cli.hpp: TempDir
+  target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/twin)  # twin_lab.hpp: the small lab
   # render_test.cpp writes its example page beside the binary (build_dir()), as test_app did.
   target_compile_definitions(test_report PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>")
 endif()

@@ -50,33 +50,27 @@ BatchOptions recording(int jobs, Recorded& r) {
   return b;
 }
 
-/// The same four requests run with jobs = 2 in one lab and jobs = 1 in another (two databases,
-/// copies of one settled bed), shared by the tests of this suite.
+/// The four requests run with jobs = 2 in a lab of their own, shared by the tests of this suite
+/// (ctest runs each test in its own process: this suite's set-up then runs once per test).
 class BatchOfFour : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     two = new SettledLab;
-    one = new SettledLab;
     two_progress = new Recorded;
     two_out = run_batch(two->conn(), two->context(), two->bed(), small_options(), four_points(),
                         recording(2, *two_progress));
-    Recorded ignored;
-    one_out = run_batch(one->conn(), one->context(), one->bed(), small_options(), four_points(), recording(1, ignored));
   }
   static void TearDownTestSuite() {
     delete two;
-    delete one;
     delete two_progress;
   }
   static SettledLab* two;
-  static SettledLab* one;
   static Recorded* two_progress;
-  static std::vector<TwinRunOutcome> two_out, one_out;
+  static std::vector<TwinRunOutcome> two_out;
 };
 SettledLab* BatchOfFour::two = nullptr;
-SettledLab* BatchOfFour::one = nullptr;
 Recorded* BatchOfFour::two_progress = nullptr;
-std::vector<TwinRunOutcome> BatchOfFour::two_out, BatchOfFour::one_out;
+std::vector<TwinRunOutcome> BatchOfFour::two_out;
 
 TEST_F(BatchOfFour, EveryOutcomeIsStoredOnceInRequestOrderWithItsOwnMotion) {
   const std::vector<TwinRunRequest> q = four_points();
@@ -146,8 +140,12 @@ TEST_F(BatchOfFour, SecondBatchReusesEveryRunAndStoresNothing) {
 // particle, whatever the threads): the same requests give
 // the same results bit for bit whether the batch runs them one or two at a time.
 TEST_F(BatchOfFour, ResultsAreIdenticalBitForBitBetweenOneAndTwoJobs) {
+  SettledLab one;  // another database, a copy of the same settled bed
+  Recorded ignored;
+  const std::vector<TwinRunOutcome> one_out =
+      run_batch(one.conn(), one.context(), one.bed(), small_options(), four_points(), recording(1, ignored));
   ASSERT_EQ(one_out.size(), two_out.size());
-  EXPECT_EQ(count_rows(one->conn(), cSweepRuns), 4);
+  EXPECT_EQ(count_rows(one.conn(), cSweepRuns), 4);
   for (std::size_t i = 0; i < one_out.size(); ++i) {
     SCOPED_TRACE(::testing::Message() << "request " << i);
     const db::SimulationRecord& a = one_out[i].record;

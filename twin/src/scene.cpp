@@ -189,11 +189,19 @@ TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double
   // period r, 1 between. The container starts and ends at its rest position with zero velocity,
   // so neither the start nor the return to rest (a wall jump of up to A otherwise) kicks the bed.
   // 64 samples per period: the piecewise-linear velocity stays within 0.2 % of Eq. 16's.
+  if (!(a.frequency_hz > 0.0) || !std::isfinite(a.frequency_hz) || !(length_s > 0.0) || !std::isfinite(length_s)) {
+    throw TwinError(Subject::vibration, fmt::format("axis {}: a sampled motion needs a frequency > 0 and a finite "
+                                                    "length, got {} Hz over {} s",
+                                                    a.axis, a.frequency_hz, length_s));
+  }
   TwinMotionSamples m;
   const double step = 1.0 / (64.0 * a.frequency_hz);
   const auto n = static_cast<std::size_t>(std::ceil(length_s / step));
   for (std::size_t i = 0; i <= n; ++i) {
-    const double t = std::min(length_s, static_cast<double>(i) * step);
+    double t = std::min(length_s, static_cast<double>(i) * step);
+    // A sample a hair before the end is the end: kept apart, the two would be one time once the
+    // scene stores them at 12 digits (stored_value), and the scene's series must increase.
+    if (length_s - t < 1e-3 * step) t = length_s;
     const double edge = std::min(t, length_s - t);
     const double env = edge < ramp_s ? 0.5 * (1.0 - std::cos(cPi * edge / ramp_s)) : 1.0;
     if (!m.times_s.empty() && !(t > m.times_s.back())) continue;  // times strictly increasing

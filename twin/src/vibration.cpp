@@ -14,6 +14,23 @@
 
 namespace rigtwin::twin {
 
+namespace {
+
+/// How many standard uncertainties a fitted amplitude must reach before the axis counts as
+/// moving. The fit takes the highest of about n/2 independent periodogram peaks, so on a channel
+/// of pure noise the best "sine" is the largest of n/2 Rayleigh-distributed amplitudes, typically
+/// 3-5 u (a fixed 3 u let noise drive the twin). Asking that n/2 noise peaks all stay below the
+/// threshold with probability 1 - 1e-3 gives A/u > sqrt(2 ln(n / 2 / 1e-3)) (the false-alarm
+/// level of the Lomb-Scargle periodogram: Scargle, ApJ 263, 835 (1982), Eq. 14; Horne &
+/// Baliunas, ApJ 302, 757 (1986)); 5.3 u for the 3000 samples of 1.5 s at 2 kHz.
+double detection_threshold(std::size_t samples) {
+  constexpr double cFalseAlarm = 1e-3;
+  const double independent = std::max(1.0, 0.5 * static_cast<double>(samples));
+  return std::sqrt(2.0 * std::log(independent / cFalseAlarm));
+}
+
+}  // namespace
+
 std::vector<TwinAxis> MeasuredVibration::twin_axes() const {
   std::vector<TwinAxis> out;
   for (const MeasuredAxis& a : axes) {
@@ -54,8 +71,8 @@ MeasuredVibration measured_vibration(db::Connection& conn, const db::Experiment&
     try {
       a.estimate = daq::estimate_vibration(mv.t_s, a.y_m);
       const auto& f = a.estimate.fit;
-      // Drives the twin when clearly above the noise: A > 1 um and > 3 standard uncertainties.
-      a.moves = f.converged && f.frequency_hz > 0.0 && f.amplitude_m > 1e-6 && f.amplitude_m > 3.0 * f.amplitude_u_m;
+      a.moves = f.converged && f.frequency_hz > 0.0 && f.amplitude_m > 1e-6 &&
+                f.amplitude_m > detection_threshold(f.samples_used) * f.amplitude_u_m;
     } catch (const InputError& err) {
       spdlog::warn("sensor run {} channel {}: {}", *run_id, a.channel, err.what());
       continue;

@@ -45,14 +45,14 @@ double stored_value(double v) {
   return model::parse_number(fmt::format("{:.12g}", v)).value_or(v);  // locale-independent
 }
 
-namespace {
-
 std::vector<double> stored_values(const std::vector<double>& v) {
   std::vector<double> out;
   out.reserve(v.size());
   for (const double x : v) out.push_back(stored_value(x));
   return out;
 }
+
+namespace {
 
 /// The powder's distribution with its parameters as the scene stores them, truncated at 3
 /// standard deviations (the twin's rule for Gaussian and log-normal powders).

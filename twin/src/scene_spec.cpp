@@ -14,13 +14,6 @@
 namespace rigtwin::twin {
 namespace {
 
-std::vector<double> stored(const std::vector<double>& v) {
-  std::vector<double> out;
-  out.reserve(v.size());
-  for (const double x : v) out.push_back(stored_value(x));
-  return out;
-}
-
 /// What both scenes share: name, the twin's material (walls of the same), the contact model and
 /// time step (the base scene's when given), the scaled container, the A/B/C measurement and the
 /// outputs.
@@ -46,7 +39,7 @@ sim::SceneSpec common_scene(const TwinBed& b, const TwinOptions& o, const std::s
   s.time_step.fixed_s = stored_value(o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s);
   s.container.diameter_m = stored_value(b.diameter_m);
   s.container.height_m = stored_value(b.height_m);
-  s.measure.slab_heights_m = stored(b.slab_heights_m);
+  s.measure.slab_heights_m = stored_values(b.slab_heights_m);
   s.measure.slab_thickness_m = stored_value(b.slab_thickness_m);
   s.measure.wall_margin_m = stored_value(b.wall_margin_m);
   s.measure.peer_region = true;
@@ -111,7 +104,7 @@ sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::
     const std::size_t k = static_cast<std::size_t>(a.axis - 'x');
     if (a.axis < 'x' || a.axis > 'z') throw TwinError(Subject::vibration, fmt::format("unknown axis '{}'", a.axis));
     const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
-    vib.motion.axes[k] = sim::SampledMotion{stored(m.times_s), stored(m.displacement_m)};
+    vib.motion.axes[k] = sim::SampledMotion{stored_values(m.times_s), stored_values(m.displacement_m)};
   }
   sim::StageSpec rest;
   rest.kind = sim::StageSpec::Kind::rest;

@@ -89,6 +89,8 @@ struct TwinMotionSamples {
 /// 12 digits, as the scene text has always held them (readable stored scenes, and DEM runs that
 /// are bit for bit those of earlier versions for the same inputs).
 [[nodiscard]] double stored_value(double inValue);
+/// stored_value of each element.
+[[nodiscard]] std::vector<double> stored_values(const std::vector<double>& inValues);
 
 /// The settle scene: random insertion, settle, checkpoint "settled.ckpt". Built as a typed
 /// sim::SceneSpec; its text (sim::write_scene) is the stored scene and the content-hash input.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rigtwin/sim/config.hpp"
+#include "rigtwin/sim/contact_record.hpp"
 #include "rigtwin/sim/particles.hpp"
 
 namespace rigtwin::sim {
@@ -40,16 +41,6 @@ struct KineticEnergy {
   double translational_j = 0.0;
   double rotational_j = 0.0;
   [[nodiscard]] double total_j() const noexcept { return translational_j + rotational_j; }
-};
-
-/// Per-contact state for checkpoints. Walls: wall >= 0 and id_j = -1.
-struct ContactRecord {
-  std::int64_t id_i = -1;
-  std::int64_t id_j = -1;
-  std::int32_t wall = -1;
-  Vec3 tangential_m{};       ///< tangential spring displacement (m)
-  Vec3 rolling_n_m{};        ///< EPSD rolling spring torque (N m)
-  std::uint8_t adhesive = 0; ///< JKR contact alive (hysteresis state)
 };
 
 /// Where a moving wall is now.

@@ -56,6 +56,9 @@ struct JkrAdhesion {
     std::uint8_t bonded = 0;
     [[nodiscard]] bool live() const noexcept { return bonded != 0; }
     void reset() noexcept { bonded = 0; }
+    /// Checkpoints (contact_record.hpp): the hysteresis flag, so a bond in negative overlap survives.
+    void save(ContactRecord& ioR) const noexcept { ioR.adhesive = bonded; }
+    void load(const ContactRecord& inR) noexcept { bonded = inR.adhesive; }
   };
   static Params make_params(const PairMaterial& inM) noexcept { return {inM.y_star_pa, inM.work_of_adhesion_j_m2}; }
   RIGTWIN_FORCE_INLINE static double range_m(const Params& inP, double inReff) noexcept {

@@ -20,6 +20,8 @@ template <int K>
 struct EmptySlot {
   [[nodiscard]] constexpr bool live() const noexcept { return false; }
   constexpr void reset() noexcept {}
+  constexpr void save(ContactRecord&) const noexcept {}
+  constexpr void load(const ContactRecord&) noexcept {}
 };
 template <class S, int K>
 using StateSlot = std::conditional_t<std::is_same_v<S, NoState>, EmptySlot<K>, S>;
@@ -64,6 +66,9 @@ struct ComposedLaw {
       if constexpr (requires { tangential.flip(); }) tangential.flip();
       if constexpr (requires { rolling.flip(); }) rolling.flip();
     }
+    /// Checkpoints: each law writes (reads) its own fields of the record; absent laws none.
+    void save(ContactRecord& ioR) const noexcept { tangential.save(ioR); rolling.save(ioR); adhesion.save(ioR); }
+    void load(const ContactRecord& inR) noexcept { tangential.load(inR); rolling.load(inR); adhesion.load(inR); }
   };
   /// No per-contact history at all: the kernel then keeps no history array.
   static constexpr bool cHasState = !(std::is_same_v<typename T::State, NoState> &&

@@ -13,14 +13,19 @@
 
 namespace rigtwin::sim::contact {
 
+/// A State saves its history to a checkpoint record and loads it back (contact_record.hpp), so
+/// that a restart continues bit for bit; NoState's save and load do nothing.
 template <class L>
-concept HasParamsAndState = requires(const PairMaterial& m, typename L::State& s) {
+concept HasParamsAndState = requires(const PairMaterial& m, typename L::State& s, const typename L::State& cs,
+                                     ContactRecord& r, const ContactRecord& cr) {
   typename L::Params;
   typename L::State;
   { L::cName } -> std::convertible_to<std::string_view>;
   { L::make_params(m) } -> std::same_as<typename L::Params>;
   { s.live() } -> std::same_as<bool>;
   s.reset();
+  cs.save(r);
+  s.load(cr);
 };
 
 template <class L>

@@ -2,6 +2,7 @@
 // What every contact law gets: the pair geometry and kinematics, computed once per contact by the
 // generic loop. A law reads only what it needs; unused fields are removed by the optimiser once
 // the law is inlined (HOOMD-style evaluators).
+#include "rigtwin/sim/contact_record.hpp"
 #include "rigtwin/sim/vec3.hpp"
 
 /// Contact-law members are inlined into the force loop whatever the optimiser's size heuristics
@@ -61,9 +62,12 @@ struct AdhesionForce {
 };
 
 /// Empty per-contact state for laws without history; [[no_unique_address]] makes it free.
+/// It has nothing to save to a checkpoint (ContactRecord) and nothing to load from one.
 struct NoState {
   [[nodiscard]] constexpr bool live() const noexcept { return false; }
   constexpr void reset() noexcept {}
+  constexpr void save(ContactRecord&) const noexcept {}
+  constexpr void load(const ContactRecord&) noexcept {}
 };
 
 }  // namespace rigtwin::sim::contact

@@ -32,6 +32,9 @@ struct MindlinTangential {
     [[nodiscard]] bool live() const noexcept { return spring_m.x != 0.0 || spring_m.y != 0.0 || spring_m.z != 0.0; }
     void reset() noexcept { spring_m = {}; }
     void flip() noexcept { spring_m = -spring_m; }  ///< the same contact seen from j
+    /// Checkpoints (contact_record.hpp): the spring as seen from the record's id_i.
+    void save(ContactRecord& ioR) const noexcept { ioR.tangential_m = spring_m; }
+    void load(const ContactRecord& inR) noexcept { spring_m = inR.tangential_m; }
   };
   static Params make_params(const PairMaterial& inM) noexcept {
     return {8.0 * inM.g_star_pa, inM.tangential_damping_sqrt, inM.tangential_damping_linear_s, inM.friction,

@@ -28,6 +28,9 @@ struct RollingEpsd {
     [[nodiscard]] bool live() const noexcept { return torque_n_m.x != 0.0 || torque_n_m.y != 0.0 || torque_n_m.z != 0.0; }
     void reset() noexcept { torque_n_m = {}; }
     void flip() noexcept { torque_n_m = -torque_n_m; }  ///< the same contact seen from j
+    /// Checkpoints (contact_record.hpp): the spring torque as seen from the record's id_i.
+    void save(ContactRecord& ioR) const noexcept { ioR.rolling_n_m = torque_n_m; }
+    void load(const ContactRecord& inR) noexcept { torque_n_m = inR.rolling_n_m; }
   };
   static Params make_params(const PairMaterial& inM) noexcept { return {inM.rolling_friction, inM.rolling_damping}; }
   [[nodiscard]] RIGTWIN_FORCE_INLINE static Vec3 evaluate(const Params& inP, const PairGeometry& inG, const NormalForce& inFn,

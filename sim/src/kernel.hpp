@@ -6,22 +6,13 @@
 #include <span>
 #include <vector>
 
+#include "contact_geometry.hpp"
 #include "rigtwin/sim/config.hpp"
 #include "rigtwin/sim/particles.hpp"
-#include "rigtwin/sim/simulation.hpp"
+#include "rigtwin/sim/contact_record.hpp"
 #include "rigtwin/sim/contact/pair_material.hpp"
 
 namespace rigtwin::sim::detail {
-
-/// A wall where it is now.
-struct WallRuntime {
-  WallSpec::Kind kind = WallSpec::Kind::plane;
-  Vec3 point{};
-  Vec3 normal{0.0, 0.0, 1.0};
-  double radius_m = 0.0;
-  Vec3 velocity_m_s{};
-  std::uint32_t material = 0;
-};
 
 struct ForceStats {
   double max_overlap_ratio = 0.0;

@@ -26,6 +26,7 @@
 #include <span>
 #include <vector>
 
+#include "contact_geometry.hpp"
 #include "rigtwin/sim/contact/composed.hpp"
 #include "rigtwin/sim/particles.hpp"
 
@@ -38,41 +39,6 @@ struct PairInputs {
   std::span<const std::uint32_t> type;
   std::size_t types = 1;
 };
-
-/// One sphere of a pair, as the pair geometry needs it.
-struct PairSide {
-  double radius_m, inv_mass, inv_inertia, mass_kg;
-  Vec3 omega_rad_s;
-};
-
-/// The geometry of the pair i, j (contact/geometry.hpp conventions) from inD = x_j - x_i and
-/// inVij = v_i - v_j. One definition for the scalar and the batched loops, so their bits agree.
-/// (Filled through a reference: returned by value, GCC 12 keeps the struct copy and the batched
-/// loop no longer vectorizes.)
-RIGTWIN_FORCE_INLINE void pair_geometry(contact::PairGeometry& g, const Vec3& inD, const Vec3& inVij, const PairSide& inI,
-                                        const PairSide& inJ, double inDt) noexcept {
-  const double r2 = norm2(inD);
-  const double ri = inI.radius_m, rj = inJ.radius_m;
-  const double rs = ri + rj;
-  const double rinv = 1.0 / std::sqrt(r2);
-  const Vec3 nrm = rinv * inD;
-  g.overlap_m = rs - r2 * rinv;
-  const Vec3 vr = inVij + cross(ri * inI.omega_rad_s + rj * inJ.omega_rad_s, nrm);
-  const double vn = dot(vr, nrm);
-  g.overlap_rate_m_s = vn;
-  g.n = nrm;
-  g.vt_m_s = vr - vn * nrm;
-  g.w_rel_rad_s = inI.omega_rad_s - inJ.omega_rad_s;
-  g.r_eff_m = ri * rj / rs;
-  g.m_eff_kg = 1.0 / (inI.inv_mass + inJ.inv_mass);
-  g.inv_inertia_i = inI.inv_inertia;
-  g.inv_inertia_j = inJ.inv_inertia;
-  g.mass_i = inI.mass_kg;
-  g.mass_j = inJ.mass_kg;
-  g.radius_i = ri;
-  g.radius_j = rj;
-  g.dt_s = inDt;
-}
 
 template <class Law>
 class PairBatch {

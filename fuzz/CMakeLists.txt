@@ -11,10 +11,11 @@ endforeach()
 target_link_libraries(fuzz_log_line PRIVATE rigtwin::daq)
 target_link_libraries(fuzz_fixed_width PRIVATE rigtwin::daq)
 target_link_libraries(fuzz_replay PRIVATE rigtwin::daq)
-# The scene parser and what it validates with, not the whole DEM core (kernels take long to build).
-target_sources(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/sim/src/scene.cpp ${PROJECT_SOURCE_DIR}/sim/src/config.cpp
-  ${PROJECT_SOURCE_DIR}/sim/src/motion.cpp ${PROJECT_SOURCE_DIR}/sim/src/text_io.cpp)
-target_include_directories(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/sim/include ${PROJECT_SOURCE_DIR}/sim/src)
+# The scene parser and what it validates with, not the whole DEM core (kernels take long to build):
+# sim/CMakeLists.txt lists those sources; the harness itself needs the public headers only (a
+# harness that includes a private header links rigtwin::sim_internal instead).
+target_sources(fuzz_scene PRIVATE ${RIGTWIN_SIM_SCENE_SOURCES})
+target_include_directories(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/sim/include)
 target_link_libraries(fuzz_scene PRIVATE rigtwin::model Eigen3::Eigen tomlplusplus::tomlplusplus spdlog::spdlog)
 # The CLI's value parsers live in the app; compile them in.
 target_sources(fuzz_cli_values PRIVATE ${PROJECT_SOURCE_DIR}/app/src/cli_util.cpp)

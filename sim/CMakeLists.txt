@@ -12,3 +12,16 @@ target_compile_options(rigtwin_sim PUBLIC -ffp-contract=off)
 # sqrt without the errno branch (we never read errno): a plain sqrtsd in the contact loop. It
 # changes no result bits (IEEE sqrt is exact-rounded either way).
 target_compile_options(rigtwin_sim PRIVATE -fno-math-errno)
+
+# rigtwin::sim_internal: the engine's private headers (sim/src) for the tests, benchmarks and
+# fuzzers that check its internals (e.g. the pair table, the batched pair loop) — the one way in,
+# so a `../../sim/src/...` path never appears outside sim/. Application code uses rigtwin::sim.
+add_library(rigtwin_sim_internal INTERFACE)
+add_library(rigtwin::sim_internal ALIAS rigtwin_sim_internal)
+target_include_directories(rigtwin_sim_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(rigtwin_sim_internal INTERFACE rigtwin::sim)
+# The scene parser and what it validates with, for fuzz/fuzz_scene, which compiles these alone
+# (not the whole DEM core: the kernels take long to build). They find their private headers
+# beside them.
+set(RIGTWIN_SIM_SCENE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/config.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/motion.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/text_io.cpp PARENT_SCOPE)

@@ -15,8 +15,8 @@
 #include <random>
 #include <vector>
 
-#include "../../sim/src/pair_table.hpp"
 #include "engine_test_util.hpp"
+#include "pair_table.hpp"  // private (rigtwin::sim_internal)
 #include "rigtwin/sim/contact/composed.hpp"
 #include "rigtwin/sim/contact/hertz_brilliantov.hpp"
 #include "rigtwin/sim/contact/hertz_mindlin_restitution.hpp"

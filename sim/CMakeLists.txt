@@ -24,4 +24,5 @@ target_link_libraries(rigtwin_sim_internal INTERFACE rigtwin::sim)
 # (not the whole DEM core: the kernels take long to build). They find their private headers
 # beside them.
 set(RIGTWIN_SIM_SCENE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/config.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/catalogue_material.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/motion.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/text_io.cpp PARENT_SCOPE)

@@ -5,9 +5,9 @@
 
 #include <fmt/format.h>
 
-#include "rigtwin/model/number_text.hpp"
 #include "rigtwin/daq/log_format.hpp"
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/number_text.hpp"
 
 namespace rigtwin::daq {
 

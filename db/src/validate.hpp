@@ -8,8 +8,8 @@
 #include <string>
 #include <string_view>
 
-#include "rigtwin/model/number_text.hpp"
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/number_text.hpp"
 
 namespace rigtwin::db::detail {
 

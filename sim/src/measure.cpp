@@ -9,6 +9,7 @@
 #include <string>
 
 #include "rigtwin/model/density.hpp"
+#include "rigtwin/model/measuring_positions.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/gauss_legendre.hpp"
 
@@ -148,8 +149,9 @@ double packing_fraction_in_region(const SphereSpan& spheres, const CylinderRegio
 }
 
 std::vector<SlabSpec> paper_positions_abc(double thickness_m) {
-  // Yang et al. 2020, Sec. 4: A 5 mm, B 14 mm, C 23 mm from the bottom of a 30 mm container.
-  return {{5e-3, thickness_m}, {14e-3, thickness_m}, {23e-3, thickness_m}};
+  // Yang et al. 2020, Sec. 4.1: A, B, C above the floor (model/measuring_positions.hpp).
+  const auto& h = model::cPaperPositionHeights_m;
+  return {{h[0], thickness_m}, {h[1], thickness_m}, {h[2], thickness_m}};
 }
 
 std::vector<SlabResult> slab_packing_fractions(const SphereSpan& spheres, std::span<const SlabSpec> slabs,

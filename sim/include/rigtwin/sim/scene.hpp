@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "rigtwin/model/measuring_positions.hpp"
 #include "rigtwin/model/psd.hpp"
 #include "rigtwin/sim/config.hpp"
 #include "rigtwin/sim/motion.hpp"
@@ -95,7 +96,8 @@ struct StageSpec {
 };
 
 struct MeasureSpec {
-  std::vector<double> slab_heights_m{5e-3, 14e-3, 23e-3};  ///< the paper's A, B, C
+  /// The paper's A, B, C (model/measuring_positions.hpp).
+  std::vector<double> slab_heights_m{model::cPaperPositionHeights_m.begin(), model::cPaperPositionHeights_m.end()};
   double slab_thickness_m = 0.0;     ///< 0: 3 mean diameters
   double wall_margin_m = 0.0;        ///< slabs exclude this band at the side wall; 0: 3 d
   bool peer_region = true;           ///< peers/phi.py region

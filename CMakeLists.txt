@@ -3,8 +3,10 @@ project(rigtwin VERSION 0.1.0 DESCRIPTION "Digital twin and DAQ for a three-axis
 
 # ccache, when installed, makes rebuilds across build folders (presets) cheap; not required.
 find_program(RIGTWIN_CCACHE ccache)
+# The test executables' precompiled headers (RIGTWIN_TEST_PCH) are cached only with these
+# sloppiness settings (ccache manual, "Precompiled headers"); without them every test TU would miss.
 if(RIGTWIN_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${RIGTWIN_CCACHE}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros "${RIGTWIN_CCACHE}")
 endif()
 
 set(CMAKE_CXX_STANDARD 20)
@@ -21,9 +23,11 @@ option(RIGTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIGTWIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(RIGTWIN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 option(RIGTWIN_FUZZ "Build libFuzzer harnesses (clang only)" OFF)
+option(RIGTWIN_TEST_PCH "Precompiled headers for the test executables (cmake/RigtwinPch.cmake)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RigtwinWarnings)
+include(RigtwinPch)
 
 # Dependencies: all from Debian 12 packages (see README "Dependencies" for why each).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -36,8 +40,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
+# Sanitizer builds keep line tables only (-g1 after RelWithDebInfo's -g): ASan and TSan stack
+# traces still name file:line and UBSan reports carry their own source locations, but GCC skips
+# the variable-location tracking and type info that full -g costs at -O2 in heavily inlined code
+# (the contact kernels). The checks are the same; set RIGTWIN_SANITIZE_DEBUG=-g for locals in gdb.
+set(RIGTWIN_SANITIZE_DEBUG "-g1" CACHE STRING "Debug-info level of sanitizer builds (-g1: line tables)")
 if(RIGTWIN_SANITIZE)
-  add_compile_options(-fsanitize=${RIGTWIN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=${RIGTWIN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    ${RIGTWIN_SANITIZE_DEBUG})
   add_link_options(-fsanitize=${RIGTWIN_SANITIZE})
 endif()
 if(RIGTWIN_NATIVE)

@@ -15,3 +15,7 @@ target_compile_definitions(rigtwin PRIVATE RIGTWIN_VERSION="${PROJECT_VERSION}" 
   RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rigtwin_target_defaults(rigtwin)
 set_target_properties(rigtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Precompiled headers: CLI11, nlohmann/json, spdlog and fmt are most of each command file's
+# compile time (parsing), and every cmd_*.cpp includes them.
+target_precompile_headers(rigtwin PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <spdlog/spdlog.h> <fmt/format.h>
+  <filesystem> <iostream> <string> <vector>)

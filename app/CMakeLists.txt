@@ -15,7 +15,8 @@ target_compile_definitions(rigtwin PRIVATE RIGTWIN_VERSION="${PROJECT_VERSION}" 
   RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rigtwin_target_defaults(rigtwin)
 set_target_properties(rigtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-# Precompiled headers: CLI11, nlohmann/json, spdlog and fmt are most of each command file's
-# compile time (parsing), and every cmd_*.cpp includes them.
-target_precompile_headers(rigtwin PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <spdlog/spdlog.h> <fmt/format.h>
-  <filesystem> <iostream> <string> <vector>)
+# One unity build of the command files (batches of 8): every cmd_*.cpp instantiates the same
+# CLI11, nlohmann/json and fmt templates, and compiling each of them once per batch instead of once
+# per file is most of the executable's build time (cmd_demo.cpp alone: 22 s, of which 18 s
+# optimisation and code generation of those templates, GCC 12 -ftime-report).
+set_target_properties(rigtwin PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

@@ -86,11 +86,6 @@ const std::vector<std::string> cDensityArgs{
     "density", "--mass-g", "500", "--particle-density-kg-m3", "7870", "--diameter-mm", "50",
     "--heights-mm", "40.1,39.8,40.3,40.0,39.9,40.2,40.0,39.7,40.4,39.6"};
 
-std::vector<std::string> with(std::vector<std::string> base, const std::vector<std::string>& extra) {
-  base.insert(base.end(), extra.begin(), extra.end());
-  return base;
-}
-
 TEST(CliDensity, HandCalculationJson) {
   // The hand calculation of tests/model/density_test.cpp: rho = 0.8089197, u = 1.897091e-3
   // (balance 0.01 g, D +- 0.05 mm by default).

@@ -19,11 +19,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 /// Every stored simulation is whole: it has results, and twin/sweep runs have their motion.
 void expect_only_whole_simulations(const std::string& file) {
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations s WHERE NOT EXISTS "

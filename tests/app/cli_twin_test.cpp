@@ -19,11 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;

@@ -74,6 +74,12 @@ inline CliResult run_cli(const std::vector<std::string>& args, const std::filesy
   return r;
 }
 
+/// `a` with `b` appended: a command line and some more flags.
+inline std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 /// A fresh temporary directory removed at scope exit.
 struct TempDir {
   std::filesystem::path path;

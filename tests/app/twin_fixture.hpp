@@ -1,6 +1,6 @@
 #pragma once
 // A small lab database for the twin CLI tests, made through the db API and the real binary: a
-// 300 um mono powder in a 30 mm container filled 10 mm high (the scaled twin then holds ~140
+// 300 um mono powder in a 30 mm container filled 10 mm high (the scaled twin then holds ~275
 // particles at the 20-radii limit, so a run takes a few seconds), one experiment with Eq. 8
 // heights, and a virtual-rig sensor run of its top table (x and z at 20 Hz, 0.3 mm).
 #include <gtest/gtest.h>

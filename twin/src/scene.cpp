@@ -52,27 +52,6 @@ std::vector<double> stored_values(const std::vector<double>& v) {
   return out;
 }
 
-namespace {
-
-/// The powder's distribution with its parameters as the scene stores them, truncated at 3
-/// standard deviations (the twin's rule for Gaussian and log-normal powders).
-model::SizeDistribution stored_distribution(const db::Powder& p) {
-  switch (p.psd_kind) {
-    case db::PsdKind::mono: return model::SizeDistribution::mono(stored_value(p.psd_diameter_m));
-    case db::PsdKind::gaussian:
-      return model::SizeDistribution::gaussian(stored_value(p.psd_mean_m), stored_value(p.psd_std_m), 3.0);
-    case db::PsdKind::lognormal:
-      return model::SizeDistribution::lognormal(stored_value(p.psd_geometric_mean_m),
-                                                stored_value(p.psd_geometric_std), 3.0);
-    case db::PsdKind::measured:
-      return model::SizeDistribution::measured(stored_values(p.psd_table_diameter_m),
-                                               stored_values(p.psd_table_cumulative_percent));
-  }
-  throw TwinError(Subject::powder, "unknown PSD kind");
-}
-
-}  // namespace
-
 model::SizeDistribution powder_distribution(const db::Powder& p) {
   switch (p.psd_kind) {
     case db::PsdKind::mono: return model::SizeDistribution::mono(p.psd_diameter_m);
@@ -90,6 +69,23 @@ model::SizeDistribution powder_distribution(const db::Powder& p) {
   }
   throw TwinError(Subject::powder, "unknown PSD kind");
 }
+
+namespace {
+
+/// The powder's distribution with its parameters as the scene stores them: powder_distribution
+/// of the same record with its numbers passed through stored_value.
+model::SizeDistribution stored_distribution(db::Powder p) {
+  p.psd_diameter_m = stored_value(p.psd_diameter_m);
+  p.psd_mean_m = stored_value(p.psd_mean_m);
+  p.psd_std_m = stored_value(p.psd_std_m);
+  p.psd_geometric_mean_m = stored_value(p.psd_geometric_mean_m);
+  p.psd_geometric_std = stored_value(p.psd_geometric_std);
+  p.psd_table_diameter_m = stored_values(p.psd_table_diameter_m);
+  p.psd_table_cumulative_percent = stored_values(p.psd_table_cumulative_percent);
+  return powder_distribution(p);
+}
+
+}  // namespace
 
 TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_height_m, double packing_before,
                       const TwinOptions& o) {

@@ -86,6 +86,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
   size.particles = 600;
   size.cycles = 3.0;
   size.max_vibration_s = 0.15;
+  size.settle_window_cycles = 0.0;  // 3 cycles leave no room for the stop rule's two windows
   const twin::TwinOptions o = make_twin_options(size);
   const auto wall0 = std::chrono::steady_clock::now();
   const twin::TwinContext ctx = make_twin_context(db_file.string(), 1);

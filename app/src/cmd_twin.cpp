@@ -7,7 +7,9 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <iostream>
+#include <thread>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -24,6 +26,9 @@ struct TwinArgs {
   std::string db = cDefaultDbFile;
   std::int64_t experiment = 0;
   int threads = 1;
+  int replicas = 3;
+  int jobs = 0;  // 0: one per core, at most one per replica
+  std::string duration_s;
   bool json = false;
   TwinCliArgs size;
   std::string kind, series;
@@ -31,14 +36,26 @@ struct TwinArgs {
 
 void run_twin_command(const TwinArgs& a) {
   if (a.experiment <= 0) throw InputError("--experiment", "give the experiment id (see `rigtwin experiment list`)");
-  const twin::TwinOptions o = make_twin_options(a.size);
+  if (a.replicas < 1) {
+    throw InputError("--replicas", fmt::format("a prediction needs at least 1 replica (3 or more for an error bar "
+                                               "from the beds' scatter), got {}",
+                                               a.replicas));
+  }
+  twin::TwinOptions o = make_twin_options(a.size);
+  o.replicas = a.replicas;
   const twin::TwinContext ctx = make_twin_context(a.db, a.threads);
-  ProgressLine line(fmt::format("twin of experiment {}", a.experiment));
+  twin::PredictionRequest req;
+  if (!a.duration_s.empty()) req.duration_s = require_positive(parse_number(a.duration_s, "--duration-s"), "--duration-s");
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  req.jobs = a.jobs > 0 ? a.jobs : std::max(1, std::min(a.replicas, cores / std::max(1, a.threads)));
+  ProgressLine line(fmt::format("twin of experiment {} ({} replicas, {} at once)", a.experiment, a.replicas, req.jobs));
+  req.on_progress = [&](double f, double e) { line.update(f, e); };
   twin::ExperimentTwin t;
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);  // writable where the file allows (read-only: the store fails)
-    t = twin::twin_experiment(conn, ctx, a.experiment, o, [&](double f, double e) { line.update(f, e); });
+    t = twin::twin_experiment(conn, ctx, a.experiment, o, req);
   }, twin_flag_names());
+  const db::PredictionRecord& p = t.prediction.record;
   if (a.json) {
     nlohmann::json j = simulation_json(t.run.record, t.run.reused);
     j["experiment_id"] = a.experiment;
@@ -46,12 +63,26 @@ void run_twin_command(const TwinArgs& a) {
     j["settled_bed"] = {{"checkpoint", t.bed.checkpoint_path}, {"reused", t.bed.reused},
                         {"simulation_id", t.bed.settle_simulation_id}};
     j["limitations"] = twin::twin_limitations(t.bed.bed);
+    j["prediction"] = prediction_json(p, t.prediction.reused);
+    nlohmann::json reps = nlohmann::json::array();
+    for (std::size_t k = 0; k < t.runs.size(); ++k) {
+      nlohmann::json r = simulation_json(t.runs[k].record, t.runs[k].reused);
+      r["replica"] = k;
+      r["settled_bed"] = t.beds[k].checkpoint_path;
+      reps.push_back(r);
+    }
+    j["replica_runs"] = reps;
     print_json(j);
   } else {
-    std::cout << fmt::format("experiment {} (powder '{}', container '{}'), sensor run {}; settled bed {} ({})\n",
-                             a.experiment, t.powder.name, t.container.name, t.sensor_run_id, t.bed.checkpoint_path,
-                             t.bed.reused ? "reused" : "new");
-    std::cout << simulation_text(t.run.record, t.run.reused);
+    std::cout << fmt::format("experiment {} (powder '{}', container '{}'), sensor run {}; {} settled bed{} ({} reused)\n",
+                             a.experiment, t.powder.name, t.container.name, t.sensor_run_id, t.beds.size(),
+                             t.beds.size() == 1 ? "" : "s",
+                             std::count_if(t.beds.begin(), t.beds.end(), [](const auto& b) { return b.reused; }));
+    for (std::size_t k = 0; k < t.runs.size(); ++k) {
+      std::cout << fmt::format("replica {}: ", k) << simulation_text(t.runs[k].record, t.runs[k].reused);
+    }
+    std::cout << fmt::format("prediction {}{}: {}\n", p.id, t.prediction.reused ? " (reused)" : "",
+                             twin::prediction_line(p));
   }
 }
 
@@ -85,7 +116,13 @@ void add_twin_command(CLI::App& root) {
                                          "with the measured A, f, phi, store beside the experiment");
   run->add_option("--db", a->db, "project SQLite file")->capture_default_str();
   run->add_option("--experiment", a->experiment, "experiment id")->required();
-  run->add_option("--threads", a->threads, "OpenMP threads of the DEM run")->capture_default_str()->check(CLI::Range(1, 256));
+  run->add_option("--threads", a->threads, "OpenMP threads of each DEM run")->capture_default_str()->check(CLI::Range(1, 256));
+  run->add_option("--replicas", a->replicas, "independent beds (insertion seeds); the prediction is their mean ± "
+                                             "standard error with the extrapolation's u")
+      ->capture_default_str();
+  run->add_option("--jobs", a->jobs, "replicas run at once (default: one per core)")->check(CLI::Range(1, 256));
+  run->add_option("--duration-s", a->duration_s, "vibration duration to extrapolate to (s); default: the "
+                                                 "experiment's stored one");
   add_twin_size_options(run, a->size);
   run->add_flag("--json", a->json, "print JSON (keys carry units)");
   run->callback([a] { run_twin_command(*a); });

@@ -19,10 +19,19 @@ void add_twin_size_options(CLI::App* cmd, TwinCliArgs& a) {
   cmd->add_option("--particles", a.particles, "about this many particles in the scaled bed (the container never "
                                               "drops below 20 particle radii)")
       ->capture_default_str()->check(CLI::Range(50, 200000));
-  cmd->add_option("--cycles", a.cycles, "vibration length in periods of the lowest frequency (+1 period of ramp in, +1 out)")
-      ->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--cycles", a.cycles, "cap on the vibration in periods of the lowest frequency (+1 period of ramp "
+                                        "in, +1 out); it stops earlier once settled")
+      ->capture_default_str()->check(CLI::Range(1.0, 100000.0));
   cmd->add_option("--max-vibration-s", a.max_vibration_s, "cap on the simulated vibration time (s)")
-      ->capture_default_str()->check(CLI::Range(0.001, 100.0));
+      ->capture_default_str()->check(CLI::Range(0.001, 1000.0));
+  cmd->add_option("--settle-window-cycles", a.settle_window_cycles,
+                  "stop rule: compare the mean stroboscopic Eq. 8 density of the last two windows of this many "
+                  "cycles (0: vibrate to the cap)")
+      ->capture_default_str()->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--settle-tolerance", a.settle_tolerance,
+                  "stop rule: settled when the two windows' means differ by at most this many times the readings' "
+                  "scatter")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--dt-s", a.dt_s, "time step (s); the modulus is softened to 0.25 Rayleigh times at this step")
       ->capture_default_str()->check(CLI::Range(1e-9, 1e-3));
   cmd->add_option("--seed", a.seed, "seed of the particle sizes and insertion")->capture_default_str();
@@ -36,6 +45,16 @@ twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
   o.dt_s = a.dt_s;
   o.max_vibration_s = a.max_vibration_s;
   o.seed = a.seed;
+  if (a.settle_window_cycles != 0.0 &&
+      (a.settle_window_cycles < 2.0 || a.settle_window_cycles != std::floor(a.settle_window_cycles))) {
+    throw InputError("--settle-window-cycles", fmt::format("a whole number of cycles >= 2 (or 0 for no stop rule), "
+                                                           "got {:g}", a.settle_window_cycles));
+  }
+  if (a.settle_window_cycles > 0.0 && !(a.settle_tolerance > 0.0)) {
+    throw InputError("--settle-tolerance", "must be > 0 when the stop rule is on (--settle-window-cycles > 0)");
+  }
+  o.settle_window_cycles = a.settle_window_cycles;
+  o.settle_tolerance = a.settle_tolerance;
   if (!a.scene.empty()) {
     try {
       o.base = sim::load_scene(a.scene);
@@ -56,7 +75,8 @@ twin::TwinContext make_twin_context(const std::string& db_file, int threads) {
 
 FlagNames twin_flag_names() {
   return {{"experiment", "--experiment"}, {"vibration", "--experiment"}, {"base scene", "--scene"},
-          {"bed size", "--particles"}};
+          {"bed size", "--particles"}, {"stop rule", "--cycles"}, {"replicas", "--replicas"},
+          {"duration", "--duration-s"}};
 }
 
 void ProgressLine::update(double fraction, double elapsed_s, const std::string& detail) {
@@ -92,6 +112,36 @@ nlohmann::json simulation_json(const db::SimulationRecord& r, bool reused) {
   return j;
 }
 
+nlohmann::json prediction_json(const db::PredictionRecord& r, bool reused) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json values = nlohmann::json::array(), us = nlohmann::json::array(), ids = nlohmann::json::array();
+  for (const auto& x : r.replica_rows) {
+    values.push_back(num(x.value));
+    us.push_back(num(x.u));
+    ids.push_back(x.simulation_id ? nlohmann::json(*x.simulation_id) : nlohmann::json(nullptr));
+  }
+  nlohmann::json j{{"prediction_id", r.id},
+                   {"reused", reused},
+                   {"packing_density_bulk_eq8", num(r.value)},
+                   {"packing_density_bulk_eq8_u", num(r.u)},
+                   {"u_replicas", num(r.u_replicas)},
+                   {"u_extrapolation", num(r.u_extrapolation)},
+                   {"raw_packing_density_bulk_eq8", num(r.raw_value)},
+                   {"correction", r.correction},
+                   {"extrapolated_to_s", r.extrapolated_to_s},
+                   {"law", r.law},
+                   {"replicas", r.replicas},
+                   {"converged", r.converged},
+                   {"particles", r.particles},
+                   {"replica_values", values},
+                   {"replica_u", us},
+                   {"replica_simulation_ids", ids},
+                   {"code_version", r.code_version}};
+  const auto detail = nlohmann::json::parse(r.detail_json, nullptr, false);
+  if (!detail.is_discarded() && detail.contains("u_contains")) j["u_contains"] = detail["u_contains"];
+  return j;
+}
+
 std::string simulation_text(const db::SimulationRecord& r, bool reused) {
   auto v = [&](const char* key) {
     const auto x = r.result(key);
@@ -106,8 +156,12 @@ std::string simulation_text(const db::SimulationRecord& r, bool reused) {
   s += fmt::format("  packing density A {}  B {}  C {}  bulk (Eq. 8) {}  peer region {}\n", v("packing_density_a"),
                    v("packing_density_b"), v("packing_density_c"), v("packing_density_bulk_eq8"),
                    v("packing_fraction_peer"));
-  const auto conv = r.result("convergence_bulk_change_2_cycles");
-  if (conv) s += fmt::format("  convergence: bulk changed {:.4f} over the last 2 cycles\n", *conv);
+  const auto cycles = r.result("vibrated_cycles");
+  const auto conv = r.result("converged");
+  if (cycles && conv) {
+    s += fmt::format("  vibrated {:.1f} cycles, {}\n", *cycles,
+                     *conv > 0.5 ? "settled by the stop rule" : "stopped at the cap (not settled)");
+  }
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "db_cli.hpp"
+#include "rigtwin/db/predictions.hpp"
 #include "rigtwin/db/simulations.hpp"
 #include "rigtwin/twin/context.hpp"
 #include "rigtwin/twin/scene.hpp"
@@ -18,9 +19,11 @@ namespace rigtwin::app {
 struct TwinCliArgs {
   std::string scene;               ///< --scene BASE
   std::int64_t particles = 800;
-  double cycles = 6.0;
+  double cycles = 30.0;
   double dt_s = 2e-6;
-  double max_vibration_s = 0.6;
+  double max_vibration_s = 1.0;
+  double settle_window_cycles = 8.0;
+  double settle_tolerance = 1.0;
   std::uint64_t seed = 12345;
 };
 
@@ -49,6 +52,10 @@ class ProgressLine {
 /// {"simulation_id", "reused", "kind", "particles", "wall_s", "dt_s", results with units in
 /// the keys, motion per axis (amplitude_mm, frequency_hz, phase_rad), "output_dir"}.
 [[nodiscard]] nlohmann::json simulation_json(const db::SimulationRecord& record, bool reused);
+/// {"prediction_id", "reused", "packing_density_bulk_eq8", "packing_density_bulk_eq8_u",
+/// "u_replicas", "u_extrapolation", "raw_packing_density_bulk_eq8", "correction",
+/// "extrapolated_to_s", "law", "replicas", "converged", "particles", "replica_values" [...]}.
+[[nodiscard]] nlohmann::json prediction_json(const db::PredictionRecord& record, bool reused);
 /// One text line per result.
 [[nodiscard]] std::string simulation_text(const db::SimulationRecord& record, bool reused);
 

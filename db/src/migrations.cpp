@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 5> cMigrations = {
+constexpr std::array<std::string_view, 6> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -228,6 +228,43 @@ CREATE TABLE settled_beds (
   checkpoint_bytes INTEGER NOT NULL CHECK (checkpoint_bytes > 0),
   particle_count INTEGER NOT NULL CHECK (particle_count > 0),
   created_at TEXT NOT NULL
+);
+)sql",
+    // 5 -> 6: the twin's predictions (issue 14): one row per prediction of an experiment (the
+    // replicas' extrapolations combined, with the uncertainty and what it holds), one row per
+    // replica with its fitted compaction law (parameters and covariance as JSON).
+    R"sql(
+CREATE TABLE twin_predictions (
+  id INTEGER PRIMARY KEY,
+  experiment_id INTEGER REFERENCES experiments(id) ON DELETE CASCADE,
+  content_hash TEXT NOT NULL UNIQUE,
+  code_version TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  quantity TEXT NOT NULL CHECK (length(quantity) > 0),
+  extrapolated_to_s REAL NOT NULL CHECK (extrapolated_to_s > 0),
+  value REAL,
+  u REAL CHECK (u >= 0),
+  u_replicas REAL CHECK (u_replicas >= 0),
+  u_extrapolation REAL CHECK (u_extrapolation >= 0),
+  raw_value REAL,
+  correction TEXT NOT NULL DEFAULT 'none',
+  law TEXT NOT NULL,
+  replicas INTEGER NOT NULL CHECK (replicas >= 1),
+  particles INTEGER NOT NULL CHECK (particles >= 0),
+  converged INTEGER NOT NULL CHECK (converged IN (0, 1)),
+  detail_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(detail_json))
+);
+CREATE INDEX twin_predictions_by_experiment ON twin_predictions(experiment_id);
+CREATE TABLE twin_prediction_replicas (
+  prediction_id INTEGER NOT NULL REFERENCES twin_predictions(id) ON DELETE CASCADE,
+  replica INTEGER NOT NULL CHECK (replica >= 0),
+  simulation_id INTEGER REFERENCES simulations(id) ON DELETE SET NULL,
+  value REAL,
+  u REAL CHECK (u >= 0),
+  law TEXT NOT NULL,
+  converged INTEGER NOT NULL CHECK (converged IN (0, 1)),
+  fit_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(fit_json)),
+  PRIMARY KEY (prediction_id, replica)
 );
 )sql",
 };

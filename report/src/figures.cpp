@@ -79,8 +79,14 @@ svg::Chart density_chart(const DensitySweep& sweep, XOf x_of, bool connect_exper
     sim.marker = exp.marker;
     sim.dashed = dashed_twin;
     sim.legend_rank = static_cast<int>(2 * i + 1);
-    sim.points = density_points(a.amplitude_m, a.simulations, x_at, "twin");
-    for (auto& p : sim.points) p.y_err = 0.0;  // the line carries no error bars
+    // Predictions carry their u as a band; single runs carry none.
+    std::vector<DensityPoint> twin_points = a.simulations;
+    for (DensityPoint& p : twin_points) {
+      if (!p.prediction) p.density_uncertainty = 0.0;
+    }
+    sim.points = density_points(a.amplitude_m, twin_points, x_at, "twin");
+    sim.band = std::any_of(twin_points.begin(), twin_points.end(), [](const DensityPoint& p) { return p.prediction; });
+    if (sim.band) sim.name = amplitude_label(a.amplitude_m) + " twin ± u";
     c.series.push_back(std::move(sim));
     c.series.push_back(std::move(exp));
   }

@@ -11,11 +11,13 @@
 
 #include "rigtwin/daq/vibration_estimate.hpp"
 #include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/predictions.hpp"
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/db/simulations.hpp"
 #include "rigtwin/model/eccentric.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/motor.hpp"
+#include "rigtwin/twin/prediction.hpp"
 #include "rigtwin/twin/run.hpp"
 #include "rigtwin/twin/scene.hpp"
 #include "rigtwin/twin/vibration.hpp"
@@ -242,6 +244,12 @@ report::ReportData load_report_data(db::Connection& conn, const ReportSource& so
                                                   latest_result(twins, "packing_density_c"),
                                                   latest_result(twins, "packing_density_bulk_eq8"), twins.back().wall_s};
       }
+      if (const auto preds = db::list_predictions(conn, e.id); !preds.empty()) {
+        const db::PredictionRecord& p = preds.back();
+        er.prediction = report::TwinPredictionReport{p.id,         {p.value, p.u}, p.extrapolated_to_s,
+                                                     twin::law_label(p.law), p.replicas, p.converged,
+                                                     p.particles};
+      }
       data.experiments.push_back(er);
       // The sweep figure of this powder in this container.
       auto& sw = sweeps[{e.powder_id, e.container_id}];
@@ -253,7 +261,13 @@ report::ReportData load_report_data(db::Connection& conn, const ReportSource& so
       if (f.amplitude_m && f.frequency_hz && after) {
         series_for(sw, *f.amplitude_m).experiments.push_back({*f.frequency_hz, after->value, after->uncertainty, er.label});
       }
-      if (sweep_sims.empty() && !twins.empty() && f.amplitude_m) {
+      if (sweep_sims.empty() && er.prediction && f.amplitude_m && f.frequency_hz) {
+        // The twin's prediction at the experiment's measured frequency, with its band.
+        DensityPoint pt{*f.frequency_hz, er.prediction->value.value, er.prediction->value.uncertainty,
+                        fmt::format("twin prediction {}, {:g} s", er.prediction->id, er.prediction->extrapolated_to_s)};
+        pt.prediction = true;
+        series_for(sw, *f.amplitude_m).simulations.push_back(pt);
+      } else if (sweep_sims.empty() && !twins.empty() && f.amplitude_m) {
         const auto& s = twins.back();
         if (const auto bulk = s.result("packing_density_bulk_eq8"))
           series_for(sw, *f.amplitude_m).simulations.push_back({axis_min_frequency(s), *bulk, 0.0, fmt::format("twin {}", s.id)});

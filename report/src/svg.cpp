@@ -177,9 +177,20 @@ void render_series(std::ostringstream& o, const Series& s, const Frame& f) {
     o << "</g>\n";
     return;
   }
+  // An uncertainty band under a line: the polygon y + u forward, y - u back (points without a u
+  // lie on the line).
+  if (s.kind == SeriesKind::line && s.band && pts.size() >= 2) {
+    auto u_of = [](const Point* p) { return finite(p->y_err) && p->y_err > 0.0 ? p->y_err : 0.0; };
+    std::string d;
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      d += (k == 0 ? "M" : "L") + px(f.sx(pts[k]->x)) + ' ' + px(f.sy(pts[k]->y + u_of(pts[k])));
+    for (std::size_t k = pts.size(); k-- > 0;) d += "L" + px(f.sx(pts[k]->x)) + ' ' + px(f.sy(pts[k]->y - u_of(pts[k])));
+    o << "<path class=\"band\" d=\"" << d << "Z\" fill=\"" << s.colour << "\" fill-opacity=\"0.15\" stroke=\"none\"/>";
+  }
   // Error bars first so markers sit on top of them.
   std::string err;
   for (const Point* p : pts) {
+    if (s.band) break;
     if (!finite(p->y_err) || p->y_err <= 0.0) continue;
     const double x = f.sx(p->x), ya = f.sy(p->y - p->y_err), yb = f.sy(p->y + p->y_err);
     err += "M" + px(x) + ' ' + px(ya) + "V" + px(yb) + "M" + px(x - 3.5) + ' ' + px(ya) + "H" +

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "rigtwin/report/figures.hpp"
@@ -42,6 +43,20 @@ std::string uncertain_cell(const std::optional<Uncertain>& u, int decimals, doub
 std::string signed_cell(std::optional<double> v, int decimals) {
   if (!v || !finite(*v)) return cMissing;
   return cell(std::string(*v > 0.0 ? "+" : "") + format_fixed(*v, decimals));
+}
+
+std::string prediction_cell(const ExperimentReport& e) {
+  if (!e.prediction || !finite(e.prediction->value.value)) return cMissing;
+  const TwinPredictionReport& p = *e.prediction;
+  return "<td title=\"" + escape(p.law + ", " + std::to_string(p.replicas) + " replicas, " +
+                                 (p.converged ? "converged" : "not converged") + ", " + std::to_string(p.particles) +
+                                 " particles, at " + format_fixed(p.extrapolated_to_s, 0) + " s") +
+         "\">" + uncertain_text(p.value, 3) + (p.converged ? "" : "<span class=\"muted\"> *</span>") + "</td>";
+}
+
+std::string z_cell(std::optional<double> z) {
+  if (!z || !finite(*z)) return cMissing;
+  return cell(std::string(*z > 0.0 ? "+" : "") + format_fixed(*z, 1) + " u<sub>c</sub>");
 }
 
 std::string experiment_name(const ExperimentReport& e) {
@@ -83,10 +98,12 @@ std::string density_table(const ExperimentReport& e) {
   std::ostringstream o;
   o << "<table class=\"density\"><thead><tr><th>Eq. 8 before</th><th>Eq. 8 after</th>"
        "<th>Twin A (5 mm)</th><th>Twin B (14 mm)</th><th>Twin C (23 mm)</th><th>Twin bulk</th>"
-       "<th>Twin − exp.</th><th>Twin run time</th></tr></thead><tbody><tr>"
+       "<th>Twin predicted</th><th>Twin − exp.</th><th>(Twin − exp.) / u<sub>c</sub></th><th>Twin run time</th>"
+       "</tr></thead><tbody><tr>"
     << uncertain_cell(e.density_before, 3) << uncertain_cell(e.density_after, 3)
     << num_cell(sim.position_a, 3) << num_cell(sim.position_b, 3) << num_cell(sim.position_c, 3)
-    << num_cell(sim.bulk, 3) << signed_cell(twin_minus_experiment(e), 3);
+    << num_cell(sim.bulk, 3) << prediction_cell(e) << signed_cell(twin_minus_experiment(e), 3)
+    << z_cell(twin_minus_experiment_in_u(e));
   if (sim.run_time_s && finite(*sim.run_time_s)) {
     o << cell(format_duration(*sim.run_time_s));
   } else {
@@ -100,26 +117,52 @@ std::string overview_table(const ReportData& d) {
   std::ostringstream o;
   o << "<table class=\"overview\"><thead><tr><th>Experiment</th><th class=\"t\">Powder</th><th "
        "class=\"t\">Container</th>"
-       "<th>ρ after (Eq. 8)</th><th>ρ twin bulk</th><th>Twin − exp.</th></tr></thead><tbody>";
+       "<th>ρ after (Eq. 8)</th><th>ρ twin predicted</th><th>Twin − exp.</th><th>(Twin − exp.) / u<sub>c</sub></th>"
+       "</tr></thead><tbody>";
+  bool any_unconverged = false;
   for (const ExperimentReport& e : d.experiments) {
+    any_unconverged = any_unconverged || (e.prediction && !e.prediction->converged);
     std::optional<double> bulk;
     if (e.simulated) bulk = e.simulated->bulk;
     o << "<tr><td><a href=\"#exp-" << e.id << "\">" << e.id << "</a>"
       << (e.label.empty() ? "" : " <span class=\"muted\">" + escape(e.label) + "</span>") << "</td>"
       << "<td class=\"t\">" << escape(e.powder) << "</td><td class=\"t\">" << escape(e.container)
-      << "</td>" << uncertain_cell(e.density_after, 3) << num_cell(bulk, 3)
-      << signed_cell(twin_minus_experiment(e), 3) << "</tr>";
+      << "</td>" << uncertain_cell(e.density_after, 3)
+      << (e.prediction ? prediction_cell(e) : num_cell(bulk, 3)) << signed_cell(twin_minus_experiment(e), 3)
+      << z_cell(twin_minus_experiment_in_u(e)) << "</tr>";
   }
   o << "</tbody></table>";
+  o << "<p class=\"muted small\">ρ twin predicted: the twin's Eq. 8 bulk density extrapolated to the experiment's "
+       "vibration duration, mean of its replicas ± standard uncertainty (replica scatter, fit and choice of "
+       "compaction law); without a prediction, the last twin run's final value. u<sub>c</sub> = √(u<sub>twin</sub>² "
+       "+ u<sub>exp</sub>²)."
+    << (any_unconverged ? " * not converged: a replica reached its cap before the stop rule was met." : "")
+    << "</p>";
   return o.str();
 }
 
 }  // namespace
 
 std::optional<double> twin_minus_experiment(const ExperimentReport& e) {
-  if (!e.simulated || !e.simulated->bulk || !e.density_after) return std::nullopt;
-  const double d = *e.simulated->bulk - e.density_after->value;
+  if (!e.density_after) return std::nullopt;
+  double twin = std::numeric_limits<double>::quiet_NaN();
+  if (e.prediction) {
+    twin = e.prediction->value.value;
+  } else if (e.simulated && e.simulated->bulk) {
+    twin = *e.simulated->bulk;
+  }
+  const double d = twin - e.density_after->value;
   return finite(d) ? std::optional<double>(d) : std::nullopt;
+}
+
+std::optional<double> twin_minus_experiment_in_u(const ExperimentReport& e) {
+  if (!e.prediction || !e.density_after) return std::nullopt;
+  const double ut = e.prediction->value.uncertainty;
+  const double ue = finite(e.density_after->uncertainty) ? e.density_after->uncertainty : 0.0;
+  const double uc = std::hypot(ut, ue);
+  const auto d = twin_minus_experiment(e);
+  if (!d || !finite(uc) || !(uc > 0.0)) return std::nullopt;
+  return *d / uc;
 }
 
 std::string format_duration(double seconds) {

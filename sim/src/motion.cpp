@@ -86,16 +86,48 @@ struct PeakSpeed {
   }
 };
 
+struct PeakDisplacement {
+  double operator()(const NoMotion&) const noexcept { return 0.0; }
+  double operator()(const SineMotion& m) const noexcept { return m.amplitude_m; }
+  double operator()(const OneMinusCosMotion& m) const noexcept { return 2.0 * m.amplitude_m; }
+  double operator()(const SampledMotion& m) const noexcept {
+    double d = 0.0;
+    for (const double x : m.displacement_m) d = std::max(d, std::abs(x));
+    return d;
+  }
+};
+
 }  // namespace
 
 double axis_displacement(const AxisMotion& inM, double inT) { return std::visit(Displacement{inT}, inM); }
 double axis_velocity(const AxisMotion& inM, double inT) { return std::visit(Velocity{inT}, inM); }
 
+namespace {
+// The fade-out envelope e(t) and its rate (motion.hpp, ContainerMotion::fade_start_s).
+double fade(const ContainerMotion& inM, double inT) noexcept {
+  if (!(inT > inM.fade_start_s)) return 1.0;
+  if (!(inM.fade_length_s > 0.0) || inT >= inM.fade_start_s + inM.fade_length_s) return 0.0;
+  return 0.5 * (1.0 + std::cos(std::numbers::pi * (inT - inM.fade_start_s) / inM.fade_length_s));
+}
+double fade_rate(const ContainerMotion& inM, double inT) noexcept {
+  if (!(inT > inM.fade_start_s) || !(inM.fade_length_s > 0.0) || inT >= inM.fade_start_s + inM.fade_length_s) {
+    return 0.0;
+  }
+  return -0.5 * std::numbers::pi / inM.fade_length_s *
+         std::sin(std::numbers::pi * (inT - inM.fade_start_s) / inM.fade_length_s);
+}
+bool fades(const ContainerMotion& inM) noexcept { return std::isfinite(inM.fade_start_s); }
+}  // namespace
+
 Vec3 ContainerMotion::displacement(double inT) const {
-  return {axis_displacement(axes[0], inT), axis_displacement(axes[1], inT), axis_displacement(axes[2], inT)};
+  const Vec3 d{axis_displacement(axes[0], inT), axis_displacement(axes[1], inT), axis_displacement(axes[2], inT)};
+  return fades(*this) ? d * fade(*this, inT) : d;
 }
 Vec3 ContainerMotion::velocity(double inT) const {
-  return {axis_velocity(axes[0], inT), axis_velocity(axes[1], inT), axis_velocity(axes[2], inT)};
+  const Vec3 v{axis_velocity(axes[0], inT), axis_velocity(axes[1], inT), axis_velocity(axes[2], inT)};
+  if (!fades(*this)) return v;
+  const Vec3 d{axis_displacement(axes[0], inT), axis_displacement(axes[1], inT), axis_displacement(axes[2], inT)};
+  return v * fade(*this, inT) + d * fade_rate(*this, inT);  // (e D)' = e D' + e' D
 }
 bool ContainerMotion::moves() const noexcept {
   return std::any_of(axes.begin(), axes.end(), [](const AxisMotion& m) { return !std::holds_alternative<NoMotion>(m); });
@@ -103,7 +135,9 @@ bool ContainerMotion::moves() const noexcept {
 double ContainerMotion::peak_speed() const {
   double s2 = 0.0;
   for (const auto& a : axes) {
-    const double v = std::visit(PeakSpeed{}, a);
+    // |(e D)'| <= |D'| + |e'| |D|, |e'| <= pi / (2 L).
+    double v = std::visit(PeakSpeed{}, a);
+    if (fades(*this) && fade_length_s > 0.0) v += 0.5 * std::numbers::pi / fade_length_s * std::visit(PeakDisplacement{}, a);
     s2 += v * v;
   }
   return std::sqrt(s2);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "rigtwin/model/error.hpp"
@@ -13,6 +14,12 @@
 
 namespace rigtwin::sim {
 namespace {
+
+std::string fmt_g(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
 using detail::TomlReader;
 
@@ -237,6 +244,25 @@ StageSpec read_stage(TomlReader& t, const std::filesystem::path& base) {
     if (!(s.max_time_s > 0.0)) t.fail_self("a vibrate stage needs cycles > 0 or max_time_s > 0");
     if (s.density_tolerance > 0.0 && !std::isfinite(fmin)) {
       t.fail("density_tolerance", "needs a periodic axis to define the window in cycles");
+    }
+    s.strobe_period_s = t.positive("strobe_period_s", "s (one cycle of the motion)", true).value_or(0.0);
+    s.strobe_first_s = t.positive("strobe_first_s", "s after the stage start", true).value_or(0.0);
+    s.settle_window_cycles = t.positive("settle_window_cycles", "strobe samples", true).value_or(0.0);
+    s.settle_tolerance = t.positive("settle_tolerance", "drift between two windows in units of the readings' scatter", true)
+                             .value_or(0.0);
+    if (s.settle_window_cycles > 0.0 && !(s.strobe_period_s > 0.0)) {
+      t.fail("settle_window_cycles", "needs strobe_period_s > 0: the stop rule reads the strobe series");
+    }
+    if (s.settle_window_cycles > 0.0 && (s.settle_window_cycles < 2.0 || s.settle_window_cycles != std::floor(s.settle_window_cycles))) {
+      t.fail("settle_window_cycles", "a whole number of strobe readings >= 2 (two windows of it are compared)");
+    }
+    if (s.settle_window_cycles > 0.0 && !(s.settle_tolerance > 0.0)) {
+      t.fail("settle_tolerance", "needs a tolerance > 0 when settle_window_cycles is given");
+    }
+    if (s.settle_window_cycles > 0.0 && s.strobe_first_s + 2.0 * s.settle_window_cycles * s.strobe_period_s > s.max_time_s) {
+      t.fail("settle_window_cycles", "the stop rule compares two windows of " + fmt_g(s.settle_window_cycles) +
+                                         " strobe readings, which take longer than the stage (max_time_s " +
+                                         fmt_g(s.max_time_s) + " s): lengthen the stage or shorten the window");
     }
     if (std::isfinite(fmin)) s.cycles = s.max_time_s * fmin;
   }

@@ -150,6 +150,12 @@ void write_stage(TomlWriter& ioW, const StageSpec& inS) {
   if (inS.kind != StageSpec::Kind::vibrate) return;
   ioW.number("density_tolerance", inS.density_tolerance);
   ioW.number("density_window_cycles", inS.density_window_cycles);
+  if (inS.strobe_period_s > 0.0) {  // written only when used, so scenes without a strobe read as before
+    ioW.number("strobe_period_s", inS.strobe_period_s);
+    ioW.number("strobe_first_s", inS.strobe_first_s);
+    ioW.number("settle_window_cycles", inS.settle_window_cycles);
+    ioW.number("settle_tolerance", inS.settle_tolerance);
+  }
   static constexpr const char* cAxis[3] = {"x", "y", "z"};
   for (std::size_t k = 0; k < 3; ++k) {
     ioW.table(std::string("stages.motion.") + cAxis[k]);

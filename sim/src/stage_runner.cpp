@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <span>
 #include <unordered_map>
 
+#include "rigtwin/model/compaction_law.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/build.hpp"
 #include "rigtwin/sim/output.hpp"
@@ -61,6 +63,37 @@ std::string frame_name(const char* stem, std::int64_t step, const char* ext) {
   char b[64];
   std::snprintf(b, sizeof b, "%s_%09lld.%s", stem, static_cast<long long>(step), ext);
   return b;
+}
+
+bool has_strobe(const SceneSpec& s) {
+  return std::any_of(s.stages.begin(), s.stages.end(), [](const StageSpec& st) {
+    return st.kind == StageSpec::Kind::vibrate && st.strobe_period_s > 0.0;
+  });
+}
+
+// strobe.csv: one row per stroboscopic sample (issue 14). NaN where not measurable.
+std::vector<std::string> strobe_columns(const SceneSpec& s) {
+  std::vector<std::string> c{"t_s", "stage", "cycle", "packing_density_bulk_eq8", "packing_density_bulk_eq8_u",
+                             "bed_height_m", "packing_fraction_peer", "coordination_number"};
+  for (std::size_t i = 0; i < s.measure.slab_heights_m.size(); ++i) c.push_back("packing_fraction_slab_" + std::to_string(i));
+  return c;
+}
+void write_strobe_row(CsvSeriesWriter& w, std::size_t stage, double cycle, const StrobeSample& smp) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const Measurements& m = smp.bed;
+  std::vector<double> row{smp.t_s,
+                          static_cast<double>(stage),
+                          cycle,
+                          m.bulk ? m.bulk->packing_density : nan,
+                          m.bulk ? m.bulk->standard_uncertainty : nan,
+                          m.bulk ? m.bulk->mean_height_m : nan,
+                          m.peer ? m.peer->packing_fraction : nan,
+                          m.coordination_number};
+  const std::size_t slabs = w.columns().size() - row.size();
+  for (std::size_t i = 0; i < slabs; ++i) {
+    row.push_back(i < m.slabs.size() && m.slab_below_surface[i] ? m.slabs[i].packing_fraction : nan);
+  }
+  w.row(row);
 }
 
 }  // namespace
@@ -124,6 +157,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
   const bool write = !opts.out_dir.empty();
   std::optional<CsvSeriesWriter> series;
   std::optional<DumpWriter> dump;
+  std::optional<CsvSeriesWriter> strobe_csv;
   if (write) {
     std::error_code ec;
     std::filesystem::create_directories(opts.out_dir, ec);
@@ -134,6 +168,10 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
                                               "wall_contacts", "coordination_number", "max_overlap_over_radius",
                                               "packing_fraction_peer", "container_dx_m", "container_dy_m", "container_dz_m"});
       rep.files.push_back(opts.out_dir / "series.csv");
+    }
+    if (has_strobe(s)) {
+      strobe_csv.emplace(opts.out_dir / "strobe.csv", strobe_columns(s));
+      rep.files.push_back(opts.out_dir / "strobe.csv");
     }
     if (s.output.dump) {
       dump.emplace(opts.out_dir / "dump.lammpstrj");
@@ -178,6 +216,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
     const auto check_steps = std::max<std::int64_t>(1, std::llround(st.check_interval_s / dt));
     const auto max_steps = std::max<std::int64_t>(1, std::llround(st.max_time_s / dt));
     const auto min_steps = std::llround(st.min_time_s / dt);
+    const std::int64_t stage_step0 = sim->step_count();
     StageReport sr;
     sr.name = st.name;
     sr.kind = std::string(to_string(st.kind));
@@ -185,13 +224,54 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
     sr.stop_reason = "max_time_s " + fmt(st.max_time_s) + " s reached";
     const double period = st.cycles > 0.0 ? st.max_time_s / st.cycles : 0.0;
     std::vector<std::pair<double, double>> phi_history;
+    // Stroboscopic samples at stage steps round((first + n period) / dt), n = 0, 1, ... (issue 14).
+    const bool strobe = st.kind == StageSpec::Kind::vibrate && st.strobe_period_s > 0.0;
+    std::int64_t strobe_n = 0;
+    const auto strobe_step = [&](std::int64_t n) -> std::int64_t {
+      return std::llround((st.strobe_first_s + static_cast<double>(n) * st.strobe_period_s) / dt);
+    };
+    if (strobe) {
+      while (strobe_step(strobe_n) < 1) ++strobe_n;  // the state at the stage start is the previous stage's
+    }
+    std::vector<double> strobe_bulk;
     std::int64_t done = 0;
+    std::int64_t next_check = check_steps;
     spdlog::info("stage {} '{}' ({}): up to {} steps", k, st.name, sr.kind, max_steps);
     while (done < max_steps) {
-      const std::int64_t n = std::min(check_steps, max_steps - done);
-      sim->step(n);
-      done += n;
+      std::int64_t target = std::min(next_check, max_steps);
+      if (strobe) target = std::min(target, strobe_step(strobe_n));
+      sim->step(target - done);
+      done = target;
       const double t = sim->time_s();
+      if (strobe && done == strobe_step(strobe_n)) {
+        ++strobe_n;
+        StrobeSample& smp = sr.strobe.emplace_back(StrobeSample{t, t - sr.start_time_s, measure_bed(*sim, s, b.mean_diameter_m)});
+        strobe_bulk.push_back(smp.bed.bulk ? smp.bed.bulk->packing_density : std::numeric_limits<double>::quiet_NaN());
+        if (strobe_csv) write_strobe_row(*strobe_csv, k, static_cast<double>(sr.strobe.size() - 1), smp);
+        if (st.settle_window_cycles > 0.0 && done >= min_steps) {
+          // model::compaction_settled: the drift of the mean between the last two windows of W
+          // strobe readings in units of their scatter. A reading that is not measurable (NaN: the
+          // bed thrown up) in the last 2W keeps the stage going.
+          const auto w = static_cast<std::size_t>(std::llround(st.settle_window_cycles));
+          if (strobe_bulk.size() >= 2 * w) {
+            const auto last = std::span<const double>(strobe_bulk).last(2 * w);
+            if (std::all_of(last.begin(), last.end(), [](double x) { return std::isfinite(x); })) {
+              const model::CompactionSettled c = model::compaction_settled(last, w, st.settle_tolerance);
+              sr.settle_statistic = c.statistic;
+              if (c.settled) {
+                sr.settled = true;
+                sr.stop_reason = "settled: the Eq. 8 density of the last " + fmt(st.settle_window_cycles) +
+                                 " strobe cycles moved by " + fmt(c.mean_change) + " against the " +
+                                 fmt(st.settle_window_cycles) + " before, " + fmt(c.statistic) + " <= " +
+                                 fmt(st.settle_tolerance) + " of their scatter";
+                break;
+              }
+            }
+          }
+        }
+      }
+      if (done != next_check && done != max_steps) continue;  // a strobe between two checks
+      next_check = done + check_steps;
       const KineticEnergy ke = sim->kinetic_energy();
       const bool series_due = series && t >= next_series - 0.5 * dt;
       const bool want_phi = series_due || st.density_tolerance > 0.0;
@@ -238,6 +318,18 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
         }
       }
     }
+    if (sr.settled) {
+      // Stopped early: fade the motion out over one strobe period (motion.hpp, fade_start_s) so
+      // the walls come to rest with position and velocity continuous, instead of jumping back to
+      // zero displacement in the next stage.
+      EngineConfig faded = sim->config();
+      faded.motion.fade_start_s = sim->time_s();
+      faded.motion.fade_length_s = st.strobe_period_s;
+      const Checkpoint c = make_checkpoint(*sim, s.name, st.name);
+      sim.emplace(resume(c, std::move(faded), false));
+      sim->step(std::max<std::int64_t>(1, std::llround(st.strobe_period_s / dt)));
+    }
+    done = sim->step_count() - stage_step0;
     sr.steps = done;
     sr.end_time_s = sim->time_s();
     sr.kinetic_energy_j = sim->kinetic_energy().total_j();

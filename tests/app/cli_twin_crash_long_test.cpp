@@ -54,7 +54,7 @@ TEST(TwinCrashSafety, TwinRunKilledAtRandomMomentsStoresOneWholeTwin) {
   const std::string file = (dir.path / "lab.db").string();
   make_twin_lab(file);
   record_virtual_run(file, 1);
-  const auto args = with({"twin", "run", "--db", file, "--experiment", "1"}, small_twin_flags());
+  const auto args = with({"twin", "run", "--db", file, "--experiment", "1"}, small_predict_flags());
   // How long the whole job takes (settling the bed + the twin) bounds the kill times; then start over.
   {
     TempDir probe;
@@ -62,14 +62,14 @@ TEST(TwinCrashSafety, TwinRunKilledAtRandomMomentsStoresOneWholeTwin) {
     make_twin_lab(pf);
     record_virtual_run(pf, 1);
     const auto t0 = Clock::now();
-    const auto probe_run = run_cli(with({"twin", "run", "--db", pf, "--experiment", "1"}, small_twin_flags()));
+    const auto probe_run = run_cli(with({"twin", "run", "--db", pf, "--experiment", "1"}, small_predict_flags()));
     ASSERT_EQ(probe_run.exit_code, 0) << probe_run.err;
     const double full_s = std::chrono::duration<double>(Clock::now() - t0).count();
     const int landed = kill_repeatedly(args, file, 0.05 * full_s, 0.95 * full_s, 10, 5);
     EXPECT_GE(landed, 8);
     std::printf("[ figures  ] twin run: %d SIGKILLs within a %.1f s job\n", landed, full_s);
   }
-  const auto final_run = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_twin_flags()));
+  const auto final_run = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
   ASSERT_EQ(final_run.exit_code, 0) << final_run.err;
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'twin' AND experiment_id = 1"), 1);
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM settled_beds"), 1);

@@ -4,6 +4,8 @@
 // checkpoint is settled again; the report is one self-contained page; CSV and VTK export work.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <numbers>
 #include <filesystem>
@@ -32,7 +34,7 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   make_twin_lab(file);
   record_virtual_run(file, 1);
 
-  const auto first = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_twin_flags()));
+  const auto first = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const auto j = nlohmann::json::parse(first.out);
   EXPECT_FALSE(j["reused"].get<bool>());
@@ -52,6 +54,19 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   EXPECT_FALSE(j["physics"]["terms"].empty());
   EXPECT_FALSE(j["limitations"].empty());
   EXPECT_NE(first.err.find("twin of experiment 1"), std::string::npos) << first.err;  // progress line
+  // The prediction: the strobe series fitted and extrapolated to the experiment's 30 s.
+  const auto& pr = j["prediction"];
+  EXPECT_DOUBLE_EQ(pr["extrapolated_to_s"].get<double>(), 30.0);
+  EXPECT_EQ(pr["replicas"], 1);
+  EXPECT_GT(pr["packing_density_bulk_eq8"].get<double>(), 0.4);
+  EXPECT_LT(pr["packing_density_bulk_eq8"].get<double>(), 0.75);
+  EXPECT_GT(pr["packing_density_bulk_eq8_u"].get<double>(), 0.0);
+  EXPECT_TRUE(pr["law"] == "inverse_log" || pr["law"] == "stretched_exponential" || pr["law"] == "exponential")
+      << pr["law"];
+  EXPECT_FALSE(pr["converged"].get<bool>());  // no stop rule: the cap ended it
+  EXPECT_EQ(pr["particles"], j["particles"]);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_predictions WHERE experiment_id = 1"), 1);
+  EXPECT_GE(count_rows(file, "SELECT count(*) FROM simulation_series WHERE name = 'strobe_packing_density_bulk_eq8'"), 7);
   const std::int64_t sim_id = j["simulation_id"].get<std::int64_t>();
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'twin' AND experiment_id = 1"), 1);
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'settle'"), 1);
@@ -63,7 +78,7 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   EXPECT_TRUE(fs::exists(dir.path / j["output_dir"].get<std::string>() / "particles_final.vtk"));
 
   // The same request again: reused, nothing new stored, no DEM run.
-  const auto again = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_twin_flags()));
+  const auto again = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const auto k = nlohmann::json::parse(again.out);
   EXPECT_TRUE(k["reused"].get<bool>());
@@ -73,7 +88,8 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
 
   // The checkpoint is lost: a new run (other length) settles the bed again from its stored plan.
   fs::remove(dir.path / k["settled_bed"]["checkpoint"].get<std::string>());
-  const auto resettle = run_cli({"twin", "run", "--db", file, "--experiment", "1", "--particles", "150", "--cycles", "2"});
+  const auto resettle = run_cli({"twin", "run", "--db", file, "--experiment", "1", "--particles", "150", "--cycles", "9",
+                                 "--settle-window-cycles", "0", "--replicas", "1"});
   ASSERT_EQ(resettle.exit_code, 0) << resettle.err;
   EXPECT_NE(resettle.err.find("missing or changed; settling again"), std::string::npos) << resettle.err;
   EXPECT_TRUE(fs::exists(dir.path / k["settled_bed"]["checkpoint"].get<std::string>()));
@@ -116,7 +132,7 @@ TEST(CliTwin, BadInputNamesWhatIsMissingAndStoresNothing) {
   const std::string file = (dir.path / "lab.db").string();
   make_twin_lab(file);
   auto expect_error = [&](const std::string& experiment, const std::vector<std::string>& needles) {
-    const auto r = run_cli(with({"twin", "run", "--db", file, "--experiment", experiment}, small_twin_flags()));
+    const auto r = run_cli(with({"twin", "run", "--db", file, "--experiment", experiment}, small_predict_flags()));
     EXPECT_EQ(r.exit_code, 2) << r.err;
     for (const auto& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << r.err;
     EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations"), 0);
@@ -150,6 +166,30 @@ TEST(CliTwin, BadInputNamesWhatIsMissingAndStoresNothing) {
   const auto scene = run_cli({"twin", "run", "--db", file, "--experiment", "1", "--scene", "/nonexistent/base.toml"});
   EXPECT_EQ(scene.exit_code, 2);
   EXPECT_NE(scene.err.find("--scene"), std::string::npos) << scene.err;
+  // Issue 14's bad input: no replicas, a cap shorter than the stop rule's two windows, no
+  // vibration duration to extrapolate to (experiment 1 of the lab has one; a stored 0 s is none).
+  auto expect_flag_error = [&](const std::vector<std::string>& args, const std::string& flag) {
+    std::vector<std::string> all = {"twin", "run", "--db", file, "--experiment", "1", "--particles", "150"};
+    all.insert(all.end(), args.begin(), args.end());
+    const auto r = run_cli(all);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    // The error is the last line of stderr (after any progress), one line naming the flag.
+    const std::string last = r.err.substr(r.err.rfind("rigtwin: error: ") == std::string::npos ? 0 : r.err.rfind("rigtwin: error: "));
+    EXPECT_EQ(last.rfind("rigtwin: error: " + flag, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(last.begin(), last.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations"), 0);
+    EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_predictions"), 0);
+  };
+  record_virtual_run(file, 1);
+  expect_flag_error({"--replicas", "0"}, "--replicas");
+  expect_flag_error({"--cycles", "4", "--settle-window-cycles", "3"}, "--cycles");
+  expect_flag_error({"--settle-window-cycles", "2.5"}, "--settle-window-cycles");
+  expect_flag_error({"--duration-s", "-3"}, "--duration-s");
+  {
+    db::Connection conn = db::open_database(file);
+    conn.exec("UPDATE experiments SET vibration_duration_s = 0 WHERE id = 1");
+  }
+  expect_flag_error({"--cycles", "8", "--settle-window-cycles", "0"}, "--duration-s");
 }
 
 
@@ -189,7 +229,7 @@ TEST(CliTwin, ARunWhoseFirstTickIsNotZeroGivesTheSamePhaseToAnalyzeAndTwin) {
     if (c["channel"] == "top.z") analyze_phi_z = c["phase_rad"].get<double>();
   }
   EXPECT_NEAR(std::remainder(analyze_phi_z - cPhiZ, 2.0 * std::numbers::pi), 0.0, 1e-3);
-  const auto tw = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_twin_flags()));
+  const auto tw = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
   ASSERT_EQ(tw.exit_code, 0) << tw.err;
   const auto tj = nlohmann::json::parse(tw.out);
   ASSERT_EQ(tj["sensor_run_id"].get<std::int64_t>(), run_id);

@@ -64,7 +64,14 @@ inline std::int64_t count_rows(const std::string& file, const std::string& sql) 
 }
 
 /// Flags that keep a twin run to a few seconds.
-inline std::vector<std::string> small_twin_flags() { return {"--particles", "150", "--cycles", "1"}; }
+/// Small sweep points: one cycle, no stop rule.
+inline std::vector<std::string> small_twin_flags() {
+  return {"--particles", "150", "--cycles", "1", "--settle-window-cycles", "0"};
+}
+/// The smallest twin that predicts: 8 cycles (~9 strobe readings, the fits need 7), one replica.
+inline std::vector<std::string> small_predict_flags() {
+  return {"--particles", "150", "--cycles", "8", "--settle-window-cycles", "0", "--replicas", "1"};
+}
 
 /// The 2 x 2 sweep "grid" of the twin lab (make_twin_lab) that the resume and kill tests run,
 /// and the query counting its stored points.

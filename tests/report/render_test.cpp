@@ -19,6 +19,7 @@
 #include "rigtwin/report/figures.hpp"
 #include "rigtwin/report/html.hpp"
 #include "rigtwin/report/svg.hpp"
+#include "rigtwin/report/tables.hpp"
 
 namespace rt = rigtwin::report;
 namespace svg = rigtwin::report::svg;
@@ -328,6 +329,38 @@ TEST(ReportHtml, SweepWithoutTwinRunsSaysHowToAddThem) {
   EXPECT_NE(html.find("no twin runs for"), std::string::npos);
   EXPECT_NE(html.find("rigtwin sweep"), std::string::npos);
   EXPECT_EQ(count(html, "<svg"), 5u);
+}
+
+// Issue 14: a twin prediction shows as twin ± u in the tables with the difference in units of
+// the combined uncertainty u_c = sqrt(u_twin^2 + u_exp^2), and as a band around the twin line.
+TEST(ReportHtml, PredictionsShowWithTheirUncertaintyAndABand) {
+  rt::ReportData d = example_data();
+  rt::ExperimentReport& e = d.experiments.front();
+  e.density_after = rt::Uncertain{0.500, 0.003};
+  e.prediction = rt::TwinPredictionReport{7, {0.508, 0.004}, 30.0, "stretched exp.", 3, true, 812};
+  for (auto& a : d.sweeps[0].amplitudes) {
+    for (auto& p : a.simulations) {
+      p.prediction = true;
+      p.density_uncertainty = 0.004;
+    }
+  }
+  const std::string html = rt::render_report_html(d);
+  EXPECT_NE(html.find("0.508<span class=\"pm\"> ± 0.004"), std::string::npos);
+  // (0.508 - 0.500) / sqrt(0.004^2 + 0.003^2) = 0.008 / 0.005 = +1.6.
+  EXPECT_NE(html.find("+1.6 u<sub>c</sub>"), std::string::npos);
+  ASSERT_TRUE(rt::twin_minus_experiment_in_u(e).has_value());
+  EXPECT_NEAR(*rt::twin_minus_experiment_in_u(e), 1.6, 1e-12);
+  EXPECT_NE(html.find("class=\"band\""), std::string::npos);
+  EXPECT_NE(html.find("twin ± u"), std::string::npos);
+  // Not converged: marked, and the note says what the mark means.
+  e.prediction->converged = false;
+  const std::string marked = rt::render_report_html(d);
+  EXPECT_NE(marked.find("not converged: a replica reached its cap"), std::string::npos);
+  // Without predictions: no band and no u_c column values.
+  rt::ReportData plain = example_data();
+  const std::string p = rt::render_report_html(plain);
+  EXPECT_EQ(p.find("class=\"band\""), std::string::npos);
+  EXPECT_EQ(p.find(" u<sub>c</sub></td>"), std::string::npos);
 }
 
 // Fig. 9 / Eq. 17: two piecewise-linear curves in Gamma; by hand, their largest difference in

@@ -18,7 +18,7 @@ TEST(TwinExperiment, DrivesTheTwinWithTheFittedVibrationAndReusesIt) {
   test::SettledLab lab;
   // z at 40 Hz, 0.3 mm; x at noise level only (2 um): the twin moves on z alone.
   (void)test::write_sine_run(lab.conn(), 1, {{"top.x", 0.0, 0.0, 0.0, 2e-6}, {"top.z", 0.3e-3, 40.0, 1.2, 2e-6}});
-  const ExperimentTwin t = twin_experiment(lab.conn(), lab.context(), 1, test::small_options());
+  const ExperimentTwin t = twin_experiment(lab.conn(), lab.context(), 1, test::predict_options());
   EXPECT_TRUE(t.bed.reused);  // the lab's bed, settled once
   EXPECT_EQ(t.bed.checkpoint_path, lab.bed().checkpoint_path);
   EXPECT_FALSE(t.run.reused);
@@ -32,7 +32,7 @@ TEST(TwinExperiment, DrivesTheTwinWithTheFittedVibrationAndReusesIt) {
   EXPECT_EQ(s.powder_id, std::optional<std::int64_t>(1));
   EXPECT_EQ(s.container_id, std::optional<std::int64_t>(1));
 
-  const ExperimentTwin again = twin_experiment(lab.conn(), lab.context(), 1, test::small_options());
+  const ExperimentTwin again = twin_experiment(lab.conn(), lab.context(), 1, test::predict_options());
   EXPECT_TRUE(again.run.reused);
   EXPECT_EQ(again.run.simulation_id, t.run.simulation_id);
   EXPECT_EQ(count_rows(lab.conn(), "SELECT count(*) FROM simulations WHERE kind = 'twin'"), 1);
@@ -46,7 +46,7 @@ TEST(TwinExperiment, MissingInputsAreRefusedBeforeAnythingIsStored) {
   for (const auto& [id, fragment] : {std::pair<std::int64_t, std::string>{99, "experiment 99 not found"},
                                      std::pair<std::int64_t, std::string>{1, "has no complete sensor run"}}) {
     try {
-      (void)twin_experiment(conn, ctx, id, test::small_options());
+      (void)twin_experiment(conn, ctx, id, test::predict_options());
       ADD_FAILURE() << "no TwinError for experiment " << id;
     } catch (const TwinError& e) {
       EXPECT_EQ(e.subject(), Subject::experiment);

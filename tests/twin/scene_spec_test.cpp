@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <random>
 
 #include "rigtwin/sim/scene.hpp"
@@ -101,8 +102,21 @@ TEST(TwinSceneSpec, VibrateScenesWithMeasuredAxesReadBackEqual) {
   const twin::TwinBed b = bed(db::PsdKind::gaussian);
   twin::TwinOptions o;
   o.cycles = 3.0;
+  o.settle_window_cycles = 0.0;  // 3 cycles: no room for the stop rule
   const std::vector<twin::TwinAxis> axes = {{'x', 0.31e-3, 19.2, 0.4}, {'z', 0.29e-3, 19.2, -1.1}};
   const sim::SceneSpec s = twin::vibrate_scene(b, o, dir.path, "twin/beds/h/settled.ckpt", axes);
+  // The strobe: once per period of z (19.2 Hz), first at z's upward zero crossing after the ramp.
+  EXPECT_NEAR(s.stages[0].strobe_period_s, 1.0 / 19.2, 1e-12);
+  EXPECT_NEAR(std::sin(2.0 * std::numbers::pi * 19.2 * s.stages[0].strobe_first_s - 1.1), 0.0, 1e-9);
+  EXPECT_EQ(s.stages[0].settle_window_cycles, 0.0);
+  // With the stop rule (default window 8): its two windows and the fits' 8 readings need the cap.
+  twin::TwinOptions ruled;
+  ruled.cycles = 25.0;
+  const sim::SceneSpec r = twin::vibrate_scene(b, ruled, dir.path, "twin/beds/h/settled.ckpt", axes);
+  EXPECT_EQ(r.stages[0].settle_window_cycles, 8.0);
+  EXPECT_DOUBLE_EQ(r.stages[0].settle_tolerance, 1.0);
+  EXPECT_NEAR(r.stages[0].min_time_s, r.stages[0].strobe_first_s + 6.5 / 19.2, 1e-9);
+  EXPECT_EQ(sim::parse_scene(twin::scene_text(r, dir.path), "twin.toml", dir.path), r);
   ASSERT_EQ(s.stages.size(), 2u);
   EXPECT_EQ(s.stages[0].kind, sim::StageSpec::Kind::vibrate);
   EXPECT_EQ(s.insertion.path, dir.path / "twin/beds/h/settled.ckpt");

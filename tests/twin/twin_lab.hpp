@@ -118,10 +118,21 @@ inline twin::TwinRunRequest lab_request(char axis, double amplitude_m, double fr
 }
 
 /// The twin options that keep a run to seconds (like `--particles 150 --cycles 1`).
+/// One cycle, no stop rule, one replica: runs of a second or two (too short to predict from).
 inline twin::TwinOptions small_options() {
   twin::TwinOptions o;
   o.target_particles = 150;
   o.cycles = 1.0;
+  o.settle_window_cycles = 0.0;
+  o.replicas = 1;
+  return o;
+}
+
+/// Long enough for a prediction: 8 cycles (+2 of ramp), about 9 strobe readings, no stop rule,
+/// one replica (the fits need n >= 7: model/compaction_law.hpp).
+inline twin::TwinOptions predict_options() {
+  twin::TwinOptions o = small_options();
+  o.cycles = 8.0;
   return o;
 }
 

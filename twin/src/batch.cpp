@@ -13,13 +13,21 @@ namespace rigtwin::twin {
 std::vector<TwinRunOutcome> run_batch(db::Connection& conn, const TwinContext& ctx, const SettledBedHandle& bed,
                                       const TwinOptions& o, const std::vector<TwinRunRequest>& requests,
                                       const BatchOptions& batch) {
+  std::vector<BatchRun> items;
+  items.reserve(requests.size());
+  for (const TwinRunRequest& q : requests) items.push_back({&bed, q});
+  return run_batch(conn, ctx, o, items, batch);
+}
+
+std::vector<TwinRunOutcome> run_batch(db::Connection& conn, const TwinContext& ctx, const TwinOptions& o,
+                                      const std::vector<BatchRun>& items, const BatchOptions& batch) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::vector<TwinRunOutcome> outcomes(requests.size());
+  std::vector<TwinRunOutcome> outcomes(items.size());
   std::vector<PreparedRun> runs;
-  runs.reserve(requests.size());
+  runs.reserve(items.size());
   std::vector<std::size_t> queue;  // indices still to run
-  for (std::size_t i = 0; i < requests.size(); ++i) {
-    runs.push_back(prepare_run(ctx, bed, o, requests[i]));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    runs.push_back(prepare_run(ctx, *items[i].bed, o, items[i].request));
     if (std::optional<TwinRunOutcome> stored = find_stored_run(conn, runs.back())) {
       outcomes[i] = std::move(*stored);
     } else {
@@ -27,11 +35,11 @@ std::vector<TwinRunOutcome> run_batch(db::Connection& conn, const TwinContext& c
     }
   }
   BatchProgress progress;
-  progress.total = requests.size();
-  progress.stored = requests.size() - queue.size();
+  progress.total = items.size();
+  progress.stored = items.size() - queue.size();
 
   std::mutex mutex;  // guards conn, fraction, progress and the callbacks
-  std::vector<double> fraction(requests.size(), 0.0);
+  std::vector<double> fraction(items.size(), 0.0);
   auto report = [&] {  // with the lock held
     if (!batch.on_progress) return;
     double sum = 0.0;
@@ -50,7 +58,7 @@ std::vector<TwinRunOutcome> run_batch(db::Connection& conn, const TwinContext& c
     for (std::size_t k = next++; k < queue.size(); k = next++) {
       const std::size_t i = queue[k];
       try {
-        db::SimulationRecord record = simulate_run(ctx, bed, o, runs[i], [&](double f, double) {
+        db::SimulationRecord record = simulate_run(ctx, *items[i].bed, o, runs[i], [&](double f, double) {
           const std::lock_guard lock(mutex);
           fraction[i] = std::min(f, 0.999);  // 1 only once stored
           report();

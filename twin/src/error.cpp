@@ -12,6 +12,9 @@ const char* to_string(Subject inSubject) noexcept {
     case Subject::base_scene: return "base scene";
     case Subject::bed_size: return "bed size";
     case Subject::fill: return "fill";
+    case Subject::stop_rule: return "stop rule";
+    case Subject::replicas: return "replicas";
+    case Subject::duration: return "duration";
   }
   return "twin";
 }

@@ -4,20 +4,33 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "rigtwin/twin/batch.hpp"
 #include "rigtwin/twin/error.hpp"
 #include "rigtwin/twin/vibration.hpp"
 
 namespace rigtwin::twin {
 
 ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std::int64_t experiment_id,
-                               const TwinOptions& o, const TwinProgress& progress) {
+                               const TwinOptions& o, const PredictionRequest& req) {
   ExperimentTwin t;
+  if (o.replicas < 1) {
+    throw TwinError(Subject::replicas, fmt::format("a prediction needs at least 1 replica (3 or more for an error "
+                                                   "bar from the beds' scatter), got {}",
+                                                   o.replicas));
+  }
   try {
     t.experiment = db::get_experiment(conn, experiment_id);
   } catch (const InputError& e) {
     if (e.where() != "experiment") throw;
     throw TwinError(Subject::experiment,
                     fmt::format("experiment {} not found (see `rigtwin experiment list`)", experiment_id));
+  }
+  const double duration_s = req.duration_s.value_or(t.experiment.vibration_duration_s);
+  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
+    throw TwinError(Subject::duration,
+                    fmt::format("experiment {} has no vibration duration stored (got {:g} s); the prediction "
+                                "extrapolates to it: give it with --duration-s",
+                                experiment_id, duration_s));
   }
   const auto powder = db::find_powder(conn, std::to_string(t.experiment.powder_id));
   const auto container = db::find_container(conn, std::to_string(t.experiment.container_id));
@@ -39,14 +52,37 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
     spdlog::info("experiment {}: {} axis A = {:.4f} mm, f = {:.3f} Hz, phi = {:+.3f} rad (sensor run {})", experiment_id,
                  a.axis, a.amplitude_m * 1e3, a.frequency_hz, a.phase_rad, t.sensor_run_id);
   }
-  t.bed = ensure_settled_bed(conn, ctx, t.powder, t.container, plan, o);
   TwinRunRequest q;
   q.kind = db::SimulationKind::twin;
   q.experiment_id = experiment_id;
   q.powder_id = t.powder.id;
   q.container_id = t.container.id;
   q.axes = axes;
-  t.run = run_twin(conn, ctx, t.bed, o, q, progress);
+  // Checked before any bed is settled: the vibration scene (the cap against the stop rule's window).
+  (void)vibrate_scene(plan, o, ctx.base_dir, "settled.ckpt", axes);
+  // One bed per replica (its own insertion seed), settled once and reused.
+  t.beds.reserve(static_cast<std::size_t>(o.replicas));
+  for (int k = 0; k < o.replicas; ++k) {
+    TwinOptions ok = o;
+    ok.replica = k;
+    t.beds.push_back(ensure_settled_bed(conn, ctx, t.powder, t.container, plan, ok));
+  }
+  std::vector<BatchRun> items;
+  for (const SettledBedHandle& b : t.beds) items.push_back({&b, q});
+  BatchOptions batch;
+  batch.jobs = req.jobs;
+  if (req.on_progress) batch.on_progress = [&](const BatchProgress& p) { req.on_progress(p.fraction, p.elapsed_s); };
+  t.runs = run_batch(conn, ctx, o, items, batch);
+  std::vector<db::SimulationRecord> records;
+  for (TwinRunOutcome& r : t.runs) {
+    if (r.reused) r.record = db::get_simulation(conn, r.simulation_id, true);  // stored runs come back without series
+    records.push_back(r.record);
+  }
+  t.bed = t.beds.front();
+  t.run = t.runs.front();
+  t.prediction = predict(records, duration_s, experiment_id, ctx.code_version);
+  store_prediction(conn, t.prediction);
+  spdlog::info("experiment {}: {}", experiment_id, prediction_line(t.prediction.record));
   return t;
 }
 

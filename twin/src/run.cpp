@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -82,21 +83,36 @@ db::SimulationRecord simulate_run(const TwinContext& ctx, const SettledBedHandle
     gamma = std::max(gamma, model::vibration_intensity(a.amplitude_m, a.frequency_hz));  // Eq. 17
   }
   r.results.push_back({"vibration_intensity", gamma, ""});
-  // Convergence: change of the Eq. 8 bulk density over the last two periods of the vibration.
+  // The stroboscopic series of the vibrate stage (once per cycle at the strobe phase, t from the
+  // vibration start) and how the stage ended: the stop rule (settled) or the cap.
+  const sim::StageReport& vib = rep.stages.front();
+  db::SimulationSeries strobe_bulk{cStrobeBulkSeries, {}, {}}, strobe_bulk_u{"strobe_packing_density_bulk_eq8_u", {}, {}};
+  std::array<db::SimulationSeries, 3> strobe_slab{{{"strobe_packing_density_a", {}, {}},
+                                                    {"strobe_packing_density_b", {}, {}},
+                                                    {"strobe_packing_density_c", {}, {}}}};
+  for (const sim::StrobeSample& smp : vib.strobe) {
+    strobe_bulk.t_s.push_back(smp.stage_time_s);
+    strobe_bulk.values.push_back(smp.bed.bulk ? smp.bed.bulk->packing_density : cNaN);
+    strobe_bulk_u.t_s.push_back(smp.stage_time_s);
+    strobe_bulk_u.values.push_back(smp.bed.bulk ? smp.bed.bulk->standard_uncertainty : cNaN);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const bool ok = i < smp.bed.slabs.size() && smp.bed.slab_below_surface[i];
+      strobe_slab[i].t_s.push_back(smp.stage_time_s);
+      strobe_slab[i].values.push_back(ok ? smp.bed.slabs[i].packing_fraction : cNaN);
+    }
+  }
   double f_min = q.axes.front().frequency_hz;
   for (const TwinAxis& a : q.axes) f_min = std::min(f_min, a.frequency_hz);
-  const auto& bulk = series[3];
-  const double t_vib_end = spec.stages.front().max_time_s;
-  double change = cNaN;
-  double at_end = cNaN;
-  for (std::size_t i = 0; i < bulk.t_s.size(); ++i) {
-    if (bulk.t_s[i] <= t_vib_end + 1e-12) at_end = bulk.values[i];
-  }
-  for (std::size_t i = 0; i < bulk.t_s.size(); ++i) {
-    if (bulk.t_s[i] <= t_vib_end - 2.0 / f_min + 1e-12) change = std::abs(at_end - bulk.values[i]);
-  }
-  r.results.push_back({"convergence_bulk_change_2_cycles", change, ""});
-  r.results.push_back({"converged", std::isfinite(change) ? (change < 0.005 ? 1.0 : 0.0) : cNaN, ""});
+  r.results.push_back({"vibrated_s", vib.end_time_s - vib.start_time_s, "s"});
+  r.results.push_back({"vibrated_cycles", (vib.end_time_s - vib.start_time_s) * f_min, ""});
+  r.results.push_back({"strobe_samples", static_cast<double>(vib.strobe.size()), ""});
+  r.results.push_back({"converged", vib.settled ? 1.0 : 0.0, ""});  // the stop rule ended it, not the cap
+  r.results.push_back({"settle_statistic", vib.settle_statistic, ""});
+  r.results.push_back({"settle_window_cycles", spec.stages.front().settle_window_cycles, ""});
+  r.results.push_back({"settle_tolerance", spec.stages.front().settle_tolerance, ""});
+  series.push_back(std::move(strobe_bulk));
+  series.push_back(std::move(strobe_bulk_u));
+  for (auto& x : strobe_slab) series.push_back(std::move(x));
   r.series = std::move(series);
   if (rep.max_overlap_over_radius > 0.1) {
     spdlog::warn("twin run: largest overlap {:.3f} r: the softened modulus is at its limit; use a smaller time step",

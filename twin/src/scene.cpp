@@ -41,6 +41,16 @@ sim::MaterialProps material_for(const db::Powder& p, const TwinOptions& o) {
 
 }  // namespace
 
+std::uint64_t replica_seed(std::uint64_t seed, int replica) noexcept {
+  if (replica <= 0) return seed;
+  // splitmix64 (Steele, Lea & Flood, OOPSLA 2014) of seed + replica: neighbouring replicas get
+  // unrelated seeds, and a seed never maps onto another replica's.
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(replica);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 double stored_value(double v) {
   return model::parse_number(fmt::format("{:.12g}", v)).value_or(v);  // locale-independent
 }

@@ -59,7 +59,7 @@ sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
   s.particles.psd = b.psd;
   s.particles.count = b.particle_count;
   s.insertion.method = sim::InsertionSpec::Method::random;
-  s.insertion.seed = o.seed;
+  s.insertion.seed = replica_seed(o.seed, o.replica);
   s.insertion.solid_fraction = 0.2;
   // Settled when the kinetic energy per particle is below 1e-6 of m g d of a mean particle.
   const double m_mean = b.particle_density_kg_m3 * std::numbers::pi / 6.0 * std::pow(b.d_mean_m, 3);
@@ -106,6 +106,30 @@ sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::
     const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
     vib.motion.axes[k] = sim::SampledMotion{stored_values(m.times_s), stored_values(m.displacement_m)};
   }
+  const StrobePlan strobe = strobe_plan(axes);
+  vib.strobe_period_s = stored_value(strobe.period_s);
+  vib.strobe_first_s = stored_value(strobe.first_s);
+  if (o.settle_window_cycles > 0.0) {
+    const double needed_s = strobe.first_s + 2.0 * o.settle_window_cycles * strobe.period_s;
+    if (needed_s > length_s) {
+      throw TwinError(Subject::stop_rule,
+                      fmt::format("the stop rule compares two windows of {:g} cycles ({:.4g} s with the ramp in), "
+                                  "but the vibration is capped at {:.4g} s ({:g} cycles at {:.4g} Hz, at most {:.4g} s)",
+                                  o.settle_window_cycles, needed_s, length_s, o.cycles, f_min, o.max_vibration_s));
+    }
+    vib.settle_window_cycles = o.settle_window_cycles;
+    vib.settle_tolerance = stored_value(o.settle_tolerance);
+    // The rule may not end the vibration before the compaction fits have their readings (a
+    // 4-parameter law with the scatter estimated needs 7: model/compaction_law.hpp; one spare).
+    const double min_s = strobe.first_s + (cMinStrobeReadings - 1.5) * strobe.period_s;  // half a period before the 8th
+    if (min_s > length_s) {
+      throw TwinError(Subject::stop_rule,
+                      fmt::format("a prediction needs {} strobe readings ({:.4g} s with the ramp in), but the "
+                                  "vibration is capped at {:.4g} s ({:g} cycles, at most {:.4g} s)",
+                                  cMinStrobeReadings, min_s, length_s, o.cycles, o.max_vibration_s));
+    }
+    vib.min_time_s = stored_value(min_s);
+  }
   sim::StageSpec rest;
   rest.kind = sim::StageSpec::Kind::rest;
   rest.name = "rest";
@@ -113,6 +137,24 @@ sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::
   rest.check_interval_s = stored_value(o.rest_s / 2.0);
   s.stages = {vib, rest};
   return s;
+}
+
+StrobePlan strobe_plan(const std::vector<TwinAxis>& axes) {
+  if (axes.empty()) throw TwinError(Subject::vibration, "no axis moves");
+  const TwinAxis* ref = &axes.front();
+  double f_min = axes.front().frequency_hz;
+  for (const TwinAxis& a : axes) {
+    f_min = std::min(f_min, a.frequency_hz);
+    if (ref->axis != 'z' && (a.axis == 'z' || a.frequency_hz < ref->frequency_hz)) ref = &a;
+  }
+  StrobePlan p;
+  p.axis = ref->axis;
+  p.period_s = 1.0 / ref->frequency_hz;
+  const double ramp_s = 1.0 / f_min;
+  // Upward zero crossings of sin(2 pi f t + phi): f t = n - phi / (2 pi). The first at or after the ramp.
+  const double cycles_at_ramp = ref->frequency_hz * ramp_s + ref->phase_rad / (2.0 * std::numbers::pi);
+  p.first_s = (std::ceil(cycles_at_ramp - 1e-9) - ref->phase_rad / (2.0 * std::numbers::pi)) * p.period_s;
+  return p;
 }
 
 std::string scene_text(const sim::SceneSpec& scene, const std::filesystem::path& base_dir) {

@@ -47,6 +47,18 @@ struct SimulatedDensities {
   std::optional<double> run_time_s;  ///< wall time of the simulation
 };
 
+/// The twin's prediction for an experiment (issue 14): the replicas' Eq. 8 bulk density
+/// extrapolated to the experiment's vibration duration, with its standard uncertainty.
+struct TwinPredictionReport {
+  std::int64_t id = 0;
+  Uncertain value;
+  double extrapolated_to_s = 0.0;
+  std::string law;            ///< e.g. "stretched exp."
+  int replicas = 0;
+  bool converged = false;     ///< every replica settled before its cap
+  std::int64_t particles = 0;
+};
+
 struct ExperimentReport {
   std::int64_t id = 0;
   std::string label;
@@ -56,6 +68,7 @@ struct ExperimentReport {
   std::optional<Uncertain> density_before;  ///< Eq. 8 before vibration
   std::optional<Uncertain> density_after;   ///< Eq. 8 after vibration
   std::optional<SimulatedDensities> simulated;
+  std::optional<TwinPredictionReport> prediction;  ///< the latest stored
 };
 
 /// One point of a packing-density-vs-frequency curve.
@@ -64,6 +77,7 @@ struct DensityPoint {
   double density = 0.0;
   double density_uncertainty = 0.0;  ///< Eq. 8 standard uncertainty; 0 or NaN = none drawn
   std::string label;                 ///< e.g. "experiment 12" or "sim 7", shown on hover
+  bool prediction = false;           ///< a twin prediction (its u drawn as a band)
 };
 
 /// All points of one (nominal) amplitude: experiments as points, simulations as a line.

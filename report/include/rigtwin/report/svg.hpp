@@ -62,6 +62,9 @@ struct Series {
   bool connect = false;           ///< scatter: join points in order with a thin line
   bool markers = true;            ///< line: draw hollow markers (carrying the titles)
   bool dashed = false;            ///< line / connecting line dashed
+  /// line: y_err drawn as a shaded band y +- y_err around the line (an uncertainty band)
+  /// instead of error bars.
+  bool band = false;
   double marker_size = 4.5;       ///< radius (px)
   std::string line_title;         ///< hover text of the whole line (e.g. a fitted model)
   int legend_rank = 0;            ///< legend order (stable sort), independent of drawing order

@@ -11,8 +11,12 @@ namespace rigtwin::report {
 /// "<table>..." overview plus one "<div class="exp">" per experiment; empty string if none.
 [[nodiscard]] std::string experiment_tables_html(const ReportData& data);
 
-/// Twin bulk minus Eq. 8 density after vibration, when both are known.
+/// The twin minus the Eq. 8 density after vibration, when both are known: the twin's prediction
+/// (issue 14) when there is one, else its last run's final bulk density.
 [[nodiscard]] std::optional<double> twin_minus_experiment(const ExperimentReport& e);
+/// twin_minus_experiment in units of the combined standard uncertainty
+/// u_c = sqrt(u_twin^2 + u_exp^2); only for a prediction (a single run has no u).
+[[nodiscard]] std::optional<double> twin_minus_experiment_in_u(const ExperimentReport& e);
 
 /// "45.2 s", "3 min 05 s", "1 h 02 min".
 [[nodiscard]] std::string format_duration(double seconds);

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,6 +56,13 @@ struct Measurements {
 };
 [[nodiscard]] Measurements measure_bed(const Simulation& sim, const SceneSpec& scene, double mean_diameter_m);
 
+/// One stroboscopic measurement of a vibrate stage (StageSpec::strobe_period_s).
+struct StrobeSample {
+  double t_s = 0.0;            ///< simulation time
+  double stage_time_s = 0.0;   ///< since the stage start
+  Measurements bed;
+};
+
 struct StageReport {
   std::string name;
   std::string kind;
@@ -64,6 +72,10 @@ struct StageReport {
   std::string stop_reason;
   double kinetic_energy_j = 0.0;
   double packing_fraction = 0.0;   ///< peer region at the end (NaN if not measurable)
+  std::vector<StrobeSample> strobe;  ///< vibrate stages with a strobe
+  /// The strobe stop rule ended the stage (the series settled), as opposed to max_time_s.
+  bool settled = false;
+  double settle_statistic = std::numeric_limits<double>::quiet_NaN();  ///< the rule's last reading
 };
 
 /// Where a run stands at one of its stage checks (every stage's check_interval_s), for callers

@@ -3,6 +3,7 @@
 // D(t) exactly (positions are set from D(t), never integrated, so they cannot drift) and their
 // velocity D'(t) enters the contact's relative velocity.
 #include <array>
+#include <limits>
 #include <variant>
 #include <vector>
 
@@ -48,6 +49,12 @@ using AxisMotion = std::variant<NoMotion, SineMotion, OneMinusCosMotion, Sampled
 
 struct ContainerMotion {
   std::array<AxisMotion, 3> axes{};  ///< x, y, z
+  /// A fade-out applied to every axis: D(t) e(t) with e = 1 before fade_start_s, (1 + cos(pi u)) / 2
+  /// for u = (t - fade_start_s) / fade_length_s in [0, 1], 0 after (C1: position and velocity
+  /// continuous). Set at run time by the stage runner when a stop rule ends a vibration early
+  /// (not a scene key); +inf: no fade.
+  double fade_start_s = std::numeric_limits<double>::infinity();
+  double fade_length_s = 0.0;
   /// Displacement (m) and velocity (m/s) at time t (s).
   [[nodiscard]] Vec3 displacement(double inT) const;
   [[nodiscard]] Vec3 velocity(double inT) const;

@@ -89,6 +89,18 @@ struct StageSpec {
   /// the last `density_window_cycles` cycles (0: never).
   double density_tolerance = 0.0;
   double density_window_cycles = 3.0;
+  /// vibrate: stroboscopic measurement (issue 14; docs/twin.md "Stroboscopic series"): the bed
+  /// is measured (measure_bed) at stage times strobe_first_s + n strobe_period_s, the same phase
+  /// of every cycle, so the series is free of the bed's breathing within a cycle. 0: none.
+  double strobe_period_s = 0.0;
+  double strobe_first_s = 0.0;
+  /// vibrate with a strobe: stop when the strobe series of the Eq. 8 bulk density has settled
+  /// (model::compaction_settled: the means of the last two windows of `settle_window_cycles`
+  /// readings differ by at most `settle_tolerance` times the readings' scatter), then fade the
+  /// motion out over one strobe period (C1, so the walls come to rest without a jump).
+  /// 0: vibrate until max_time_s.
+  double settle_window_cycles = 0.0;
+  double settle_tolerance = 0.0;
   bool zero_velocities = false;     ///< at the stage start (S2 starts from positions only)
   /// Write a checkpoint at the end of this stage (relative to the output folder).
   std::string checkpoint;

@@ -30,7 +30,18 @@ struct BatchOptions {
   std::function<void(std::size_t index, const TwinRunOutcome&)> on_stored;
 };
 
-/// Outcomes in the order of `requests`.
+/// One run of a batch and the settled bed it starts from (replicas start from beds of their own).
+struct BatchRun {
+  const SettledBedHandle* bed = nullptr;
+  TwinRunRequest request;
+};
+
+/// Outcomes in the order of `runs`.
+[[nodiscard]] std::vector<TwinRunOutcome> run_batch(db::Connection& ioDb, const TwinContext& inCtx,
+                                                    const TwinOptions& inOptions, const std::vector<BatchRun>& inRuns,
+                                                    const BatchOptions& inBatch);
+
+/// Every request on the one bed. Outcomes in the order of `requests`.
 [[nodiscard]] std::vector<TwinRunOutcome> run_batch(db::Connection& ioDb, const TwinContext& inCtx,
                                                     const SettledBedHandle& inBed, const TwinOptions& inOptions,
                                                     const std::vector<TwinRunRequest>& inRequests,

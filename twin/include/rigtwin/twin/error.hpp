@@ -17,6 +17,9 @@ enum class Subject {
   base_scene,  ///< the base scene given in place of the catalogue's material
   bed_size,    ///< the scaled bed holds more particles than allowed
   fill,        ///< the bed before vibration (height, density)
+  stop_rule,   ///< the vibration's cap against the stop rule's window
+  replicas,    ///< the number of independent beds of a prediction
+  duration,    ///< the experiment's vibration duration the prediction extrapolates to
 };
 
 [[nodiscard]] const char* to_string(Subject inSubject) noexcept;

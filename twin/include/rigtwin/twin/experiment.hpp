@@ -2,10 +2,13 @@
 // The twin of one stored experiment: its powder, container, Eq. 8 bed before vibration and the
 // measured vibration of its carrying table (vibration.hpp), on the shared settled bed (bed.hpp).
 #include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/sqlite.hpp"
 #include "rigtwin/twin/bed.hpp"
+#include "rigtwin/twin/prediction.hpp"
 #include "rigtwin/twin/run.hpp"
 
 namespace rigtwin::twin {
@@ -15,15 +18,30 @@ struct ExperimentTwin {
   db::Powder powder;
   db::Container container;
   std::int64_t sensor_run_id = 0;
-  SettledBedHandle bed;
-  TwinRunOutcome run;
+  SettledBedHandle bed;   ///< replica 0's (beds[0])
+  TwinRunOutcome run;     ///< replica 0's (runs[0])
+  std::vector<SettledBedHandle> beds;  ///< one per replica
+  std::vector<TwinRunOutcome> runs;    ///< one per replica, with their series
+  TwinPrediction prediction;           ///< stored
+};
+
+/// What a prediction of an experiment needs beyond the twin's options.
+struct PredictionRequest {
+  /// The vibration duration to extrapolate to; empty: the experiment's stored one (an experiment
+  /// stored without one, 0 s, is a TwinError(duration) asking for it).
+  std::optional<double> duration_s;
+  int jobs = 1;  ///< replicas run at once (threads; each DEM run has ctx.threads)
+  TwinProgress on_progress;
 };
 
 /// Every input is checked before anything is run or stored: TwinError(experiment) naming what
 /// is missing and how to add it (no such experiment, no bed heights before vibration, no
-/// complete sensor run of the carrying table, nothing that vibrates).
+/// complete sensor run of the carrying table, nothing that vibrates), TwinError(replicas) for
+/// options.replicas < 1, TwinError(duration) for no vibration duration. Then options.replicas
+/// beds (replica_seed) are settled (or reused), vibrated `jobs` at a time, each stored when done,
+/// and the prediction (prediction.hpp) is made from their strobe series and stored.
 [[nodiscard]] ExperimentTwin twin_experiment(db::Connection& ioDb, const TwinContext& inCtx,
                                              std::int64_t inExperimentId, const TwinOptions& inOptions,
-                                             const TwinProgress& inProgress = {});
+                                             const PredictionRequest& inRequest = {});
 
 }  // namespace rigtwin::twin

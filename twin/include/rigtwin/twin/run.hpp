@@ -19,6 +19,11 @@
 
 namespace rigtwin::twin {
 
+/// The stored series of the stroboscopic Eq. 8 bulk density (t_s from the vibration start), the
+/// input of the prediction (prediction.hpp). Beside it: "strobe_packing_density_bulk_eq8_u" and
+/// "strobe_packing_density_a" / "_b" / "_c".
+inline constexpr const char* cStrobeBulkSeries = "strobe_packing_density_bulk_eq8";
+
 struct TwinRunRequest {
   db::SimulationKind kind = db::SimulationKind::twin;
   std::optional<std::int64_t> experiment_id;

@@ -27,8 +27,21 @@ struct TwinOptions {
   std::int64_t max_particles = 20000;
   double min_radii_across = 20.0;  ///< paper Sec. 4.1: inner diameter >= 20 particle radii
   double dt_s = 2e-6;              ///< the twin's fixed time step; the modulus is softened to fit it
-  double cycles = 6.0;             ///< vibration length in periods of the lowest frequency
-  double max_vibration_s = 0.6;    ///< cap on the simulated vibration time
+  /// The cap on the vibration, in periods of the lowest frequency (docs/twin.md "Converged,
+  /// then extrapolated"): the twin vibrates until its stroboscopic Eq. 8 series has settled
+  /// (settle_window_cycles, settle_tolerance) or until this many cycles.
+  double cycles = 30.0;
+  double max_vibration_s = 1.0;    ///< cap on the simulated vibration time (s)
+  /// The stop rule (model::compaction_settled on the strobe series): two windows of this many
+  /// cycles whose means differ by at most settle_tolerance times the readings' scatter.
+  /// 0: always vibrate to the cap.
+  double settle_window_cycles = 8.0;
+  double settle_tolerance = 1.0;
+  /// Independent beds per prediction (issue 14 "Error bars from replicas"); each replica is a
+  /// bed of its own insertion seed (replica_seed), settled once and reused.
+  int replicas = 3;
+  /// Which replica this bed is (0-based): the insertion seed is replica_seed(seed, replica).
+  int replica = 0;
   double settle_s = 0.03;          ///< settle stage limit (stops earlier when at rest)
   double rest_s = 0.01;            ///< rest after the vibration, before measuring (the peers rest)
   std::uint64_t seed = 12345;
@@ -75,6 +88,11 @@ struct TwinMotionSamples {
 /// over the first `ramp_s` and out over the last, so the motion starts and ends at rest.
 [[nodiscard]] TwinMotionSamples twin_motion_samples(const TwinAxis& axis, double length_s, double ramp_s);
 
+/// The insertion seed of replica k: `seed` itself for k = 0 (so a one-replica twin is the twin of
+/// earlier versions), then seeds far apart in a 64-bit mix (splitmix64 of seed + k), so replicas
+/// are independent beds drawn from the same distribution.
+[[nodiscard]] std::uint64_t replica_seed(std::uint64_t seed, int replica) noexcept;
+
 /// The model size distribution of a stored powder. Throws InputError("powder", ...) naming the
 /// powder and how to give it a PSD when it has none (a measured kind without a table).
 [[nodiscard]] model::SizeDistribution powder_distribution(const db::Powder& powder);
@@ -97,11 +115,31 @@ struct TwinMotionSamples {
 [[nodiscard]] sim::SceneSpec settle_scene(const TwinBed& bed, const TwinOptions& options);
 /// The vibration scene: the settled bed from `checkpoint_path` (relative to `base_dir`), a
 /// vibrate stage driving each axis with twin_motion_samples (one period of ramp in and out
-/// around `cycles` periods), a rest, measurements at A, B, C and Eq. 8. Throws
-/// TwinError(vibration) when no axis moves.
+/// around at most `cycles` periods), measured stroboscopically once per cycle at the upward zero
+/// crossing of the reference axis (strobe_phase) and stopped by the settle rule, a rest,
+/// measurements at A, B, C and Eq. 8. Throws TwinError(vibration) when no axis moves or the cap
+/// leaves no room for the stop rule's two windows.
 [[nodiscard]] sim::SceneSpec vibrate_scene(const TwinBed& bed, const TwinOptions& options,
                                            const std::filesystem::path& base_dir, const std::string& checkpoint_path,
                                            const std::vector<TwinAxis>& axes);
+/// When the twin reads the bed in each cycle (docs/twin.md "Stroboscopic series"): the reference
+/// axis is z when it moves, else the moving axis of lowest frequency; the strobe is its upward
+/// zero crossing (2 pi f t + phi = 0 mod 2 pi), where the container is back at its rest position
+/// with zero acceleration, so the bed rests on the floor under g alone, as when the lab reads the
+/// heights. A bed thrown up near the top of the cycle (Gamma > 1) has landed again by then for
+/// Gamma below about 3 (completely inelastic bouncing-ball model: landing phase 362 deg at
+/// Gamma = 3, Luck & Mehta, Phys. Rev. E 48, 3988, 1993). Times from the stage start.
+/// With the stop rule on, the vibration lasts at least this many strobe readings (the compaction
+/// fits need 7 for a 4-parameter law with the scatter estimated; one spare).
+inline constexpr int cMinStrobeReadings = 8;
+
+struct StrobePlan {
+  char axis = 'z';
+  double period_s = 0.0;
+  double first_s = 0.0;  ///< the first crossing after the ramp in (one period of the lowest frequency)
+};
+[[nodiscard]] StrobePlan strobe_plan(const std::vector<TwinAxis>& axes);
+
 /// The scene as text: sim::write_scene with paths relative to `base_dir`.
 [[nodiscard]] std::string scene_text(const sim::SceneSpec& scene, const std::filesystem::path& base_dir);
 

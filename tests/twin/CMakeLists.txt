@@ -1,5 +1,13 @@
 # The twin in-process (rigtwin::twin): the scaling rule, the typed scenes, the measured
 # vibration, content-hash reuse and the batch runner, on real SQLite files in temporary folders
 # and real (small) DEM runs.
+# *_long_test.cpp (a 90-cycle run whose first third predicts its last, issue 14) go into
+# test_twin_long, labelled "long": ctest -L long runs them.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+file(GLOB LONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_long_test.cpp)
+if(LONG_TEST_SOURCES)
+  list(REMOVE_ITEM TEST_SOURCES ${LONG_TEST_SOURCES})
+endif()
 rigtwin_add_test(test_twin SOURCES ${TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "unit;twin")
+rigtwin_add_test(test_twin_long SOURCES ${LONG_TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "long;twin"
+                 TIMEOUT 1800)

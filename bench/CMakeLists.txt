@@ -18,3 +18,9 @@ if(RIGTWIN_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:accuracy_pareto> -P ${CMAKE_CURRENT_SOURCE_DIR}/pareto_smoke.cmake)
   set_tests_properties(accuracy_pareto_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
 endif()
+
+# Yang et al. 2020 Table 1 checked (issue 14): overlap under the bed's weight for the paper's k_n;
+# prints one JSON document (docs/paper_table1.json).
+add_executable(paper_table1 paper_table1.cpp)
+target_link_libraries(paper_table1 PRIVATE nlohmann_json::nlohmann_json)
+rigtwin_target_defaults(paper_table1)

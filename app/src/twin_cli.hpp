@@ -21,8 +21,8 @@ struct TwinCliArgs {
   std::int64_t particles = 800;
   double cycles = 30.0;
   double dt_s = 2e-6;
-  double max_vibration_s = 1.0;
-  double settle_window_cycles = 8.0;
+  double max_vibration_s = 4.0;
+  double settle_window_cycles = 6.0;
   double settle_tolerance = 1.0;
   std::uint64_t seed = 12345;
 };

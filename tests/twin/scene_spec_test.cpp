@@ -109,11 +109,11 @@ TEST(TwinSceneSpec, VibrateScenesWithMeasuredAxesReadBackEqual) {
   EXPECT_NEAR(s.stages[0].strobe_period_s, 1.0 / 19.2, 1e-12);
   EXPECT_NEAR(std::sin(2.0 * std::numbers::pi * 19.2 * s.stages[0].strobe_first_s - 1.1), 0.0, 1e-9);
   EXPECT_EQ(s.stages[0].settle_window_cycles, 0.0);
-  // With the stop rule (default window 8): its two windows and the fits' 8 readings need the cap.
+  // With the stop rule (default window 6): its two windows and the fits' 8 readings need the cap.
   twin::TwinOptions ruled;
   ruled.cycles = 25.0;
   const sim::SceneSpec r = twin::vibrate_scene(b, ruled, dir.path, "twin/beds/h/settled.ckpt", axes);
-  EXPECT_EQ(r.stages[0].settle_window_cycles, 8.0);
+  EXPECT_EQ(r.stages[0].settle_window_cycles, 6.0);
   EXPECT_DOUBLE_EQ(r.stages[0].settle_tolerance, 1.0);
   EXPECT_NEAR(r.stages[0].min_time_s, r.stages[0].strobe_first_s + 6.5 / 19.2, 1e-9);
   EXPECT_EQ(sim::parse_scene(twin::scene_text(r, dir.path), "twin.toml", dir.path), r);

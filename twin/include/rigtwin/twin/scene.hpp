@@ -31,11 +31,11 @@ struct TwinOptions {
   /// then extrapolated"): the twin vibrates until its stroboscopic Eq. 8 series has settled
   /// (settle_window_cycles, settle_tolerance) or until this many cycles.
   double cycles = 30.0;
-  double max_vibration_s = 1.0;    ///< cap on the simulated vibration time (s)
+  double max_vibration_s = 4.0;    ///< cap on the simulated vibration time (s)
   /// The stop rule (model::compaction_settled on the strobe series): two windows of this many
   /// cycles whose means differ by at most settle_tolerance times the readings' scatter.
   /// 0: always vibrate to the cap.
-  double settle_window_cycles = 8.0;
+  double settle_window_cycles = 6.0;
   double settle_tolerance = 1.0;
   /// Independent beds per prediction (issue 14 "Error bars from replicas"); each replica is a
   /// bed of its own insertion seed (replica_seed), settled once and reused.

@@ -16,6 +16,7 @@
 #include "db_cli.hpp"
 #include "rigtwin/model/error.hpp"
 #include "twin_cli.hpp"
+#include "rigtwin/twin/drive.hpp"
 #include "rigtwin/twin/experiment.hpp"
 
 namespace rigtwin::app {
@@ -62,8 +63,10 @@ void run_twin_command(const TwinArgs& a) {
     j["sensor_run_id"] = t.sensor_run_id;
     j["settled_bed"] = {{"checkpoint", t.bed.checkpoint_path}, {"reused", t.bed.reused},
                         {"simulation_id", t.bed.settle_simulation_id}};
-    j["limitations"] = twin::twin_limitations(t.bed.bed);
+    j["drive"] = twin::to_string(o.drive);
+    j["limitations"] = twin::twin_limitations(t.bed.bed, o.drive);
     j["prediction"] = prediction_json(p, t.prediction.reused);
+    j["prediction"]["drive"] = twin::to_string(o.drive);
     nlohmann::json reps = nlohmann::json::array();
     for (std::size_t k = 0; k < t.runs.size(); ++k) {
       nlohmann::json r = simulation_json(t.runs[k].record, t.runs[k].reused);
@@ -81,7 +84,8 @@ void run_twin_command(const TwinArgs& a) {
     for (std::size_t k = 0; k < t.runs.size(); ++k) {
       std::cout << fmt::format("replica {}: ", k) << simulation_text(t.runs[k].record, t.runs[k].reused);
     }
-    std::cout << fmt::format("prediction {}{}: {}\n", p.id, t.prediction.reused ? " (reused)" : "",
+    std::cout << fmt::format("prediction {}{}{}: {}\n", p.id, t.prediction.reused ? " (reused)" : "",
+                             o.drive == twin::Drive::series ? " (series drive: the measured displacement)" : "",
                              twin::prediction_line(p));
   }
 }
@@ -124,6 +128,7 @@ void add_twin_command(CLI::App& root) {
   run->add_option("--duration-s", a->duration_s, "vibration duration to extrapolate to (s); default: the "
                                                  "experiment's stored one");
   add_twin_size_options(run, a->size);
+  add_twin_drive_option(run, a->size);
   run->add_flag("--json", a->json, "print JSON (keys carry units)");
   run->callback([a] { run_twin_command(*a); });
   auto* list = cmd->add_subcommand("list", "stored simulations (twins, sweep points, settled beds)");

@@ -9,6 +9,8 @@
 
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/scene.hpp"
+#include "rigtwin/twin/drive.hpp"
+#include "rigtwin/twin/error.hpp"
 #include "version.hpp"
 
 namespace rigtwin::app {
@@ -37,6 +39,13 @@ void add_twin_size_options(CLI::App* cmd, TwinCliArgs& a) {
   cmd->add_option("--seed", a.seed, "seed of the particle sizes and insertion")->capture_default_str();
 }
 
+void add_twin_drive_option(CLI::App* cmd, TwinCliArgs& a) {
+  cmd->add_option("--drive", a.drive, "what moves the walls: sine (the fitted A, f, phi of each moving axis) or "
+                                      "series (its measured displacement, low-pass filtered at 5 f and replayed: "
+                                      "harmonics and beats kept)")
+      ->capture_default_str();
+}
+
 twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
   twin::TwinOptions o;
   o.target_particles = a.particles;
@@ -45,6 +54,11 @@ twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
   o.dt_s = a.dt_s;
   o.max_vibration_s = a.max_vibration_s;
   o.seed = a.seed;
+  try {
+    o.drive = twin::drive_from_string(a.drive);
+  } catch (const rigtwin::twin::TwinError& e) {
+    throw InputError("--drive", e.message());
+  }
   if (a.settle_window_cycles != 0.0 &&
       (a.settle_window_cycles < 2.0 || a.settle_window_cycles != std::floor(a.settle_window_cycles))) {
     throw InputError("--settle-window-cycles", fmt::format("a whole number of cycles >= 2 (or 0 for no stop rule), "
@@ -76,7 +90,7 @@ twin::TwinContext make_twin_context(const std::string& db_file, int threads) {
 FlagNames twin_flag_names() {
   return {{"experiment", "--experiment"}, {"vibration", "--experiment"}, {"base scene", "--scene"},
           {"bed size", "--particles"}, {"stop rule", "--cycles"}, {"replicas", "--replicas"},
-          {"duration", "--duration-s"}};
+          {"duration", "--duration-s"}, {"drive", "--drive"}};
 }
 
 void ProgressLine::update(double fraction, double elapsed_s, const std::string& detail) {
@@ -153,6 +167,12 @@ std::string simulation_text(const db::SimulationRecord& r, bool reused) {
   for (const auto& m : r.motion)
     s += fmt::format("  motion {}: A {:.4f} mm, f {:.3f} Hz, phi {:+.3f} rad\n", m.axis, m.amplitude_m * 1e3,
                      m.frequency_hz, m.phase_rad);
+  if (const auto series = r.result("drive_series"); series && *series > 0.5) {
+    const auto cut = r.result("drive_lowpass_harmonics");
+    s += fmt::format("  drive: the measured displacement (series), low-pass {} f; the motion above is its fitted "
+                     "fundamental\n",
+                     cut ? fmt::format("{:g}", *cut) : std::string("?"));
+  }
   s += fmt::format("  packing density A {}  B {}  C {}  bulk (Eq. 8) {}  peer region {}\n", v("packing_density_a"),
                    v("packing_density_b"), v("packing_density_c"), v("packing_density_bulk_eq8"),
                    v("packing_fraction_peer"));

@@ -25,9 +25,13 @@ struct TwinCliArgs {
   double settle_window_cycles = 8.0;
   double settle_tolerance = 1.0;
   std::uint64_t seed = 12345;
+  std::string drive = "sine";      ///< --drive sine|series (`twin run` only: a sweep has no trace)
 };
 
 void add_twin_size_options(CLI::App* cmd, TwinCliArgs& args);
+/// --drive sine|series: the fitted sine of each moving axis or its measured displacement
+/// (twin/drive.hpp).
+void add_twin_drive_option(CLI::App* cmd, TwinCliArgs& args);
 /// Validates the flags and loads --scene BASE (InputError("--scene", ...) when it cannot be used).
 [[nodiscard]] twin::TwinOptions make_twin_options(const TwinCliArgs& args);
 /// The database's folder, this executable's code version, `threads` per DEM run.

@@ -41,6 +41,8 @@ VirtualRig::VirtualRig(VirtualRigConfig inConfig)
           fmt::format("ramps ({} s up, {} s down) must be >= 0 and fit in duration_s = {} s", c.ramp_up_s, c.ramp_down_s,
                       c.duration_s));
   require(c.noise_m >= 0 && std::isfinite(c.noise_m), "noise_mm", "must be >= 0");
+  require(c.harmonic2 >= 0 && std::isfinite(c.harmonic2), "h2", fmt::format("must be >= 0, got {}", c.harmonic2));
+  require(std::isfinite(c.harmonic2_phase_rad), "h2_phase_rad", "must be finite");
   require(c.resolution_m >= 0 && std::isfinite(c.resolution_m), "resolution_mm", "must be >= 0");
   require(c.dropout_rate_hz >= 0 && c.dropout_s > 0, "dropout_hz", "need dropout_hz >= 0 and dropout_ms > 0");
   for (int a = 0; a < 3; ++a) {
@@ -125,7 +127,11 @@ bool VirtualRig::generate(std::size_t inMaxRows, ReadBatch& out) {
     const double t = static_cast<double>(tick) * c.tick_resolution_s;
     const double env = envelope(t);
     std::array<double, 3> sine{};
-    for (int a = 0; a < 3; ++a) sine[static_cast<std::size_t>(a)] = std::sin(phase_integral_rad(a, t) + c.phase_rad[static_cast<std::size_t>(a)]);
+    for (int a = 0; a < 3; ++a) {
+      const double phase = phase_integral_rad(a, t) + c.phase_rad[static_cast<std::size_t>(a)];
+      sine[static_cast<std::size_t>(a)] = std::sin(phase);
+      if (c.harmonic2 != 0.0) sine[static_cast<std::size_t>(a)] += c.harmonic2 * std::sin(2.0 * phase + c.harmonic2_phase_rad);
+    }
     if (dropout_p > 0) {
       const double u = static_cast<double>(mDropouts() >> 11) * 0x1.0p-53;
       if (u < dropout_p) {
@@ -167,6 +173,10 @@ LogMetadata VirtualRig::metadata() const {
   if (c.offset_m != 0.0) m.set("offset_mm", fmt::format("{:g}", c.offset_m * 1e3));
   if (c.drift_m_s != 0.0) m.set("drift_mm_s", fmt::format("{:g}", c.drift_m_s * 1e3));
   if (c.dropout_rate_hz > 0.0) m.set("dropout_hz", fmt::format("{:g}", c.dropout_rate_hz));
+  if (c.harmonic2 != 0.0) {
+    m.set("h2", fmt::format("{:.10g}", c.harmonic2));
+    m.set("h2_phase_rad", fmt::format("{:.10g}", c.harmonic2_phase_rad));
+  }
   for (auto axis : model::kAxes) {
     const auto a = static_cast<std::size_t>(axis);
     const std::string name{"xyz"[a]};
@@ -177,7 +187,9 @@ LogMetadata VirtualRig::metadata() const {
   for (const auto& ch : c.channels) {
     m.set(ch.name() + ".amplitude_mm", fmt::format("{:.10g}", amplitude_m(ch.table, ch.axis) * 1e3));
   }
-  m.set("model", "S = A sin(2 pi f t + phase_rad) in the steady part, t = time_s");
+  m.set("model", c.harmonic2 != 0.0 ? "S = A [sin(2 pi f t + phase_rad) + h2 sin(2 (2 pi f t + phase_rad) + h2_phase_rad)] "
+                                      "in the steady part, t = time_s"
+                                    : "S = A sin(2 pi f t + phase_rad) in the steady part, t = time_s");
   return m;
 }
 

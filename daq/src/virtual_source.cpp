@@ -40,7 +40,7 @@ VirtualRigConfig virtual_rig_config_from_uri(const SourceUri& uri) {
                                       "a_mm", "ax_mm", "ay_mm", "az_mm", "eccentric", "cal_mm", "px_rad", "py_rad",
                                       "pz_rad", "noise_mm", "resolution_mm", "offset_mm", "drift_mm_s", "dropout_hz",
                                       "dropout_ms", "ramp_up_s", "ramp_down_s", "rate_hz", "duration_s", "seed",
-                                      "speed", "block_rows"};
+                                      "speed", "block_rows", "h2", "h2_phase_rad"};
   VirtualRigConfig c;
   for (const auto& [key, value] : uri.query) {
     // Per-table amplitude overrides: top.ax_mm=0.4
@@ -107,6 +107,8 @@ VirtualRigConfig virtual_rig_config_from_uri(const SourceUri& uri) {
   } else if (uri.get("cal_mm")) {
     throw InputError(uri.where("cal_mm"), "needs eccentric=<setting>");
   }
+  c.harmonic2 = uri.number("h2", 0.0);
+  c.harmonic2_phase_rad = uri.number("h2_phase_rad", 0.0);
   c.noise_m = uri.number("noise_mm", c.noise_m * 1e3) * 1e-3;
   c.resolution_m = uri.number("resolution_mm", c.resolution_m * 1e3) * 1e-3;
   c.offset_m = uri.number("offset_mm", 0.0) * 1e-3;

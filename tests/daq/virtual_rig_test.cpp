@@ -66,6 +66,35 @@ TEST(VirtualRig, PhaseAtTimeZeroIsTheGivenPhase) {
   EXPECT_NEAR(out.samples.value_m(0, 0), 0.2e-3, 1e-12);
 }
 
+TEST(VirtualRig, SecondHarmonicHasTheGivenRelativeAmplitudeAndPhase) {
+  // f = 2880 * 25 / 3000 = 24 Hz sampled at 4800 Hz for 1 s: 24 whole periods of 200 samples,
+  // so the discrete Fourier projections onto f and 2 f are exact. S = A [sin(w t + phi) +
+  // h2 sin(2 (w t + phi) + phi2)]: the 2 f component has amplitude h2 A and phase 2 phi + phi2.
+  const double a = 0.5e-3, phi = 0.4, h2 = 0.2, phi2 = 0.9;
+  const auto out = generate_all("virtual:?channels=top.z&fz=25&az_mm=0.5&pz_rad=0.4&h2=0.2&h2_phase_rad=0.9"
+                                "&noise_mm=0&resolution_mm=0&rate_hz=4800&duration_s=1");
+  ASSERT_EQ(out.samples.rows(), 4800u);
+  auto component = [&](double f_hz) {  // {amplitude, phase} of S at f_hz
+    double s = 0.0, c = 0.0;
+    for (std::size_t r = 0; r < out.samples.rows(); ++r) {
+      const double w = 2.0 * model::kPi * f_hz * out.samples.time_s(r);
+      s += out.samples.value_m(r, 0) * std::sin(w);
+      c += out.samples.value_m(r, 0) * std::cos(w);
+    }
+    const double n = static_cast<double>(out.samples.rows());
+    return std::pair{2.0 * std::hypot(s, c) / n, std::atan2(c, s)};
+  };
+  const auto [a1, p1] = component(24.0);
+  const auto [a2, p2] = component(48.0);
+  EXPECT_NEAR(a1, a, 1e-12);
+  EXPECT_NEAR(p1, phi, 1e-9);
+  EXPECT_NEAR(a2, h2 * a, 1e-12);
+  EXPECT_NEAR(p2, 2.0 * phi + phi2, 1e-9);
+  VirtualRig rig(virtual_rig_config_from_uri(parse_source_uri("virtual:?h2=0.2&h2_phase_rad=0.9")));
+  EXPECT_EQ(rig.metadata().get("h2"), "0.2");
+  EXPECT_THROW(VirtualRig(virtual_rig_config_from_uri(parse_source_uri("virtual:?h2=-0.1"))), InputError);
+}
+
 TEST(VirtualRig, NoiseHasTheConfiguredSpread) {
   const auto out = generate_all("virtual:?channels=top.z&az_mm=0&noise_mm=0.002&resolution_mm=0&rate_hz=5000&duration_s=2&seed=7");
   const auto v = column(out.samples, 0);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -146,8 +147,10 @@ inline std::int64_t count_rows(db::Connection& conn, const std::string& sql) {
   return st.column_int64(0);
 }
 
-/// One channel of a synthetic sensor run: y = A sin(2 pi f t + phi) + offset + N(0, noise),
-/// t = tick x resolution (the source's clock, tick 0 at t = 0).
+/// One channel of a synthetic sensor run: y = A [sin(2 pi f t + phi) + h2 sin(2 (2 pi f t + phi)
+/// + phi2)] + offset + N(0, noise), t = tick x resolution (the source's clock, tick 0 at t = 0),
+/// as the virtual rig's `h2`, `h2_phase_rad` (docs/daq-format.md); NaN (missing) for gap_s from
+/// gap_start_s on.
 struct SineChannel {
   std::string channel;
   double amplitude_m = 0.0;
@@ -155,6 +158,10 @@ struct SineChannel {
   double phase_rad = 0.0;
   double noise_m = 0.0;
   double offset_m = 0.0;
+  double harmonic2 = 0.0;
+  double harmonic2_phase_rad = 0.0;
+  double gap_start_s = 0.0;
+  double gap_s = 0.0;
 };
 
 struct SineRun {
@@ -185,8 +192,10 @@ inline std::int64_t write_sine_run(db::Connection& conn, std::int64_t experiment
     const double t = static_cast<double>(tick) * run.tick_resolution_s;
     for (std::size_t c = 0; c < channels.size(); ++c) {
       const SineChannel& s = channels[c];
-      row[c] = s.amplitude_m * std::sin(2.0 * std::numbers::pi * s.frequency_hz * t + s.phase_rad) + s.offset_m +
-               s.noise_m * noise(rng);
+      const double phase = 2.0 * std::numbers::pi * s.frequency_hz * t + s.phase_rad;
+      row[c] = s.amplitude_m * (std::sin(phase) + s.harmonic2 * std::sin(2.0 * phase + s.harmonic2_phase_rad)) +
+               s.offset_m + s.noise_m * noise(rng);
+      if (t >= s.gap_start_s && t < s.gap_start_s + s.gap_s) row[c] = std::numeric_limits<double>::quiet_NaN();
     }
     w.append(tick, row);
   }

@@ -15,6 +15,7 @@ const char* to_string(Subject inSubject) noexcept {
     case Subject::stop_rule: return "stop rule";
     case Subject::replicas: return "replicas";
     case Subject::duration: return "duration";
+    case Subject::drive: return "drive";
   }
   return "twin";
 }

@@ -58,8 +58,10 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
   q.powder_id = t.powder.id;
   q.container_id = t.container.id;
   q.axes = axes;
-  // Checked before any bed is settled: the vibration scene (the cap against the stop rule's window).
-  (void)vibrate_scene(plan, o, ctx.base_dir, "settled.ckpt", axes);
+  if (o.drive == Drive::series) q.traces = mv.traces();
+  // Checked before any bed is settled: the vibration scene (the cap against the stop rule's
+  // window; for the series drive, that every moving channel can be replayed).
+  (void)vibrate_scene(plan, o, ctx.base_dir, "settled.ckpt", axes, q.traces);
   // One bed per replica (its own insertion seed), settled once and reused.
   t.beds.reserve(static_cast<std::size_t>(o.replicas));
   for (int k = 0; k < o.replicas; ++k) {

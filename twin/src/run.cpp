@@ -22,7 +22,7 @@ PreparedRun prepare_run(const TwinContext& ctx, const SettledBedHandle& bed, con
                         const TwinRunRequest& q) {
   PreparedRun p;
   p.request = q;
-  p.scene_text = scene_text(vibrate_scene(bed.bed, o, ctx.base_dir, bed.checkpoint_path, q.axes), ctx.base_dir);
+  p.scene_text = scene_text(vibrate_scene(bed.bed, o, ctx.base_dir, bed.checkpoint_path, q.axes, q.traces), ctx.base_dir);
   p.content_hash = db::content_hash({db::to_string(q.kind), p.scene_text, ctx.code_version,
                                      q.experiment_id ? std::to_string(*q.experiment_id) : std::string("-"),
                                      q.series_name});
@@ -83,6 +83,10 @@ db::SimulationRecord simulate_run(const TwinContext& ctx, const SettledBedHandle
     gamma = std::max(gamma, model::vibration_intensity(a.amplitude_m, a.frequency_hz));  // Eq. 17
   }
   r.results.push_back({"vibration_intensity", gamma, ""});
+  // Which drive moved the walls (1: the measured series, drive.hpp; 0: the fitted sines), and
+  // the series drive's low-pass cut-off in multiples of f.
+  r.results.push_back({"drive_series", o.drive == Drive::series ? 1.0 : 0.0, ""});
+  if (o.drive == Drive::series) r.results.push_back({"drive_lowpass_harmonics", o.lowpass_harmonics, ""});
   // The stroboscopic series of the vibrate stage (once per cycle at the strobe phase, t from the
   // vibration start) and how the stage ended: the stop rule (settled) or the cap.
   const sim::StageReport& vib = rep.stages.front();

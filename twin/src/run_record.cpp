@@ -72,7 +72,7 @@ db::SimulationRecord run_record(db::SimulationKind kind, const std::string& hash
   r.threads = rep.threads;
   r.dt_s = rep.dt_s;
   r.wall_s = rep.wall_time_s;
-  r.physics_json = physics_json(rep, bed.notes, twin_limitations(bed)).dump();
+  r.physics_json = physics_json(rep, bed.notes, twin_limitations(bed, o.drive)).dump();
   r.particle_count = static_cast<std::int64_t>(rep.particles);
   r.output_dir = relative_path(out_dir, ctx.base_dir);
   add_measurement_results(rep.measurements, r.results);

@@ -190,6 +190,11 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
 }
 
 
+double twin_envelope(double t, double length_s, double ramp_s) noexcept {
+  const double edge = std::min(t, length_s - t);
+  return edge < ramp_s ? 0.5 * (1.0 - std::cos(cPi * edge / ramp_s)) : 1.0;
+}
+
 TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double ramp_s) {
   // Eq. 15 under a C1 envelope e(t): (1 - cos(pi t / r)) / 2 over the first and the last ramp
   // period r, 1 between. The container starts and ends at its rest position with zero velocity,
@@ -208,8 +213,7 @@ TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double
     // A sample a hair before the end is the end: kept apart, the two would be one time once the
     // scene stores them at 12 digits (stored_value), and the scene's series must increase.
     if (length_s - t < 1e-3 * step) t = length_s;
-    const double edge = std::min(t, length_s - t);
-    const double env = edge < ramp_s ? 0.5 * (1.0 - std::cos(cPi * edge / ramp_s)) : 1.0;
+    const double env = twin_envelope(t, length_s, ramp_s);
     if (!m.times_s.empty() && !(t > m.times_s.back())) continue;  // times strictly increasing
     m.times_s.push_back(t);
     m.displacement_m.push_back(a.amplitude_m * env * std::sin(2.0 * cPi * a.frequency_hz * t + a.phase_rad));
@@ -218,7 +222,13 @@ TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double
   return m;
 }
 
-std::vector<std::string> twin_limitations(const TwinBed& b) {
+std::vector<std::string> twin_limitations(const TwinBed& b, Drive drive) {
+  const char* rig = drive == Drive::series
+                        ? "the container is rigid and moves as one body: table rocking, container compliance, air and "
+                          "humidity are not modelled; the measured motion is replayed low-pass filtered (harmonics "
+                          "above the cut-off and the sensor noise are left out)"
+                        : "the container is rigid and moves as one body: table rocking, container compliance, air and "
+                          "humidity are not modelled; harmonics of the measured motion are left out (pure sines, Eq. 15)";
   return {
       fmt::format("overburden: the bed is {:.3g} times shallower, so the pressure at A, B, C is that much lower "
                   "than in the real container",
@@ -228,8 +238,7 @@ std::vector<std::string> twin_limitations(const TwinBed& b) {
       "duration: a few vibration cycles instead of the experiment's full time (convergence is reported)",
       fmt::format("stiffness: Young's modulus {:.3g} Pa instead of {:.3g} Pa (larger overlaps, longer contacts)",
                   b.youngs_modulus_pa, b.youngs_modulus_real_pa),
-      "the container is rigid and moves as one body: table rocking, container compliance, air and humidity are "
-      "not modelled; harmonics of the measured motion are left out (pure sines, Eq. 15)",
+      rig,
   };
 }
 

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "rigtwin/sim/scene_writer.hpp"
+#include "rigtwin/twin/drive.hpp"
 #include "rigtwin/twin/error.hpp"
 #include "rigtwin/twin/scene.hpp"
 
@@ -50,6 +51,20 @@ sim::SceneSpec common_scene(const TwinBed& b, const TwinOptions& o, const std::s
   return s;
 }
 
+/// The measured trace the series drive replays on axis a.
+const MeasuredTrace& trace_of(const TwinAxis& a, const std::vector<MeasuredTrace>& traces) {
+  for (const MeasuredTrace& t : traces) {
+    if (t.axis == a.axis) return t;
+  }
+  std::string have;
+  for (const MeasuredTrace& t : traces) have += (have.empty() ? "" : ", ") + t.channel;
+  throw TwinError(Subject::drive, fmt::format("the series drive replays the measured displacement of every moving "
+                                              "axis, but axis {} ({:.4g} mm at {:.4g} Hz) has no measured channel "
+                                              "(channels given: {}); drive it with the fitted sine",
+                                              a.axis, a.amplitude_m * 1e3, a.frequency_hz,
+                                              have.empty() ? "none" : have));
+}
+
 }  // namespace
 
 sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
@@ -77,7 +92,8 @@ sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
 }
 
 sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::filesystem::path& base_dir,
-                             const std::string& checkpoint_path, const std::vector<TwinAxis>& axes) {
+                             const std::string& checkpoint_path, const std::vector<TwinAxis>& axes,
+                             const std::vector<MeasuredTrace>& traces) {
   if (axes.empty()) throw TwinError(Subject::vibration, "no axis moves");
   double f_min = axes.front().frequency_hz;
   for (const TwinAxis& a : axes) f_min = std::min(f_min, a.frequency_hz);
@@ -90,6 +106,7 @@ sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::
   const double length_s = std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
   std::string what = "vibrate " + b.powder_name + " in " + b.container_name + ":";
   for (const TwinAxis& a : axes) what += fmt::format(" {} {:.4g} mm {:.4g} Hz", a.axis, a.amplitude_m * 1e3, a.frequency_hz);
+  if (o.drive == Drive::series) what += fmt::format(" (measured series, low-pass {:g} f)", o.lowpass_harmonics);
   sim::SceneSpec s = common_scene(b, o, what);
   s.file = "twin.toml";
   s.insertion.method = sim::InsertionSpec::Method::checkpoint;
@@ -103,7 +120,9 @@ sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::
   for (const TwinAxis& a : axes) {
     const std::size_t k = static_cast<std::size_t>(a.axis - 'x');
     if (a.axis < 'x' || a.axis > 'z') throw TwinError(Subject::vibration, fmt::format("unknown axis '{}'", a.axis));
-    const TwinMotionSamples m = twin_motion_samples(a, length_s, period);
+    const TwinMotionSamples m = o.drive == Drive::series
+                                    ? series_motion_samples(trace_of(a, traces), a, length_s, period, o.lowpass_harmonics)
+                                    : twin_motion_samples(a, length_s, period);
     vib.motion.axes[k] = sim::SampledMotion{stored_values(m.times_s), stored_values(m.displacement_m)};
   }
   const StrobePlan strobe = strobe_plan(axes);

@@ -41,6 +41,15 @@ std::vector<TwinAxis> MeasuredVibration::twin_axes() const {
   return out;
 }
 
+std::vector<MeasuredTrace> MeasuredVibration::traces() const {
+  std::vector<MeasuredTrace> out;
+  for (const MeasuredAxis& a : axes) {
+    if (!a.moves) continue;
+    out.push_back({a.axis, a.channel, t_s, a.y_m, a.estimate.window.start_s, a.estimate.window.end_s});
+  }
+  return out;
+}
+
 MeasuredVibration measured_vibration(db::Connection& conn, const db::Experiment& e) {
   std::optional<std::int64_t> run_id;
   for (const auto& s : db::list_sensor_runs(conn)) {

@@ -3,7 +3,9 @@
 // built on model/. Each axis has its own vibration motor; its inverter frequency sets the motor
 // speed through Eq. 2 (with slip), one excitation per revolution, so f = n (rev/s). Amplitudes
 // come from an eccentric calibration at a setting or are given; each table/axis reads
-//   S(t) = offset + drift t + e(t) A sin(Phi(t) + phi) + noise,  quantised to the resolution,
+//   S(t) = offset + drift t + e(t) A [sin(Phi(t) + phi) + h2 sin(2 (Phi(t) + phi) + phi2)] + noise,
+// quantised to the resolution (h2: an optional 2nd harmonic, relative to A, as a table that
+// rocks or an eccentric drive that is not quite harmonic would show; default 0, a pure sine),
 // Phi(t) = 2 pi integral f(t) dt. During the start-up and run-down ramps the inverter frequency
 // ramps linearly and the envelope e = (f(t)/f)^2 follows the exciter force m e omega^2 (a table
 // below its suspension resonance moves as F/k); in the steady part e = 1.
@@ -33,6 +35,8 @@ struct VirtualRigConfig {
   std::optional<model::EccentricCalibration> eccentric;  ///< amplitudes from the calibration ...
   double eccentric_setting = 0.0;                         ///< ... at this setting (all tables)
   std::array<double, 3> phase_rad{0.0, 0.0, 0.0};  ///< phi per axis, at t = 0 without ramps
+  double harmonic2 = 0.0;          ///< h2: 2nd harmonic amplitude relative to A (all axes)
+  double harmonic2_phase_rad = 0.0;  ///< phi2: its phase relative to twice the fundamental's
   double noise_m = 1e-6;           ///< Gaussian sensor noise, standard deviation (m)
   double resolution_m = 1e-7;      ///< quantisation step (m); 0 = none
   double offset_m = 0.0;           ///< sensor zero offset (m)

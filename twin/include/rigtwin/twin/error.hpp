@@ -20,6 +20,7 @@ enum class Subject {
   stop_rule,   ///< the vibration's cap against the stop rule's window
   replicas,    ///< the number of independent beds of a prediction
   duration,    ///< the experiment's vibration duration the prediction extrapolates to
+  drive,       ///< the measured displacement the series drive replays (its channels, gaps, length)
 };
 
 [[nodiscard]] const char* to_string(Subject inSubject) noexcept;

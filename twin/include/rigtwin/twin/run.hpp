@@ -30,6 +30,8 @@ struct TwinRunRequest {
   std::optional<std::int64_t> powder_id, container_id;
   std::string series_name;
   std::vector<TwinAxis> axes;
+  /// The measured displacement per moving axis, replayed when TwinOptions::drive is series.
+  std::vector<MeasuredTrace> traces;
 };
 
 /// Progress of one run: fraction of its simulated time done, wall seconds so far.

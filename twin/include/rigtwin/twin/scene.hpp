@@ -22,6 +22,10 @@
 
 namespace rigtwin::twin {
 
+/// What drives the walls (docs/twin.md "The measured motion"): the fitted sine of each moving
+/// axis (Eq. 15), or its measured displacement, low-pass filtered and replayed (drive.hpp).
+enum class Drive { sine, series };
+
 struct TwinOptions {
   std::int64_t target_particles = 800;
   std::int64_t max_particles = 20000;
@@ -42,6 +46,11 @@ struct TwinOptions {
   int replicas = 3;
   /// Which replica this bed is (0-based): the insertion seed is replica_seed(seed, replica).
   int replica = 0;
+  Drive drive = Drive::sine;
+  /// The series drive's zero-phase low-pass cut-off, in multiples of the axis' fitted frequency
+  /// (drive.hpp): 5 keeps the 2nd to 4th harmonics (gain > 0.85) and removes the sensor noise
+  /// above, which would otherwise shake the bed at the sampling rate.
+  double lowpass_harmonics = 5.0;
   double settle_s = 0.03;          ///< settle stage limit (stops earlier when at rest)
   double rest_s = 0.01;            ///< rest after the vibration, before measuring (the peers rest)
   std::uint64_t seed = 12345;
@@ -87,6 +96,20 @@ struct TwinMotionSamples {
 /// S(t) = A e(t) sin(2 pi f t + phi) (Eq. 15) on [0, length_s], e a C1 envelope that ramps in
 /// over the first `ramp_s` and out over the last, so the motion starts and ends at rest.
 [[nodiscard]] TwinMotionSamples twin_motion_samples(const TwinAxis& axis, double length_s, double ramp_s);
+/// e(t) of twin_motion_samples: (1 - cos(pi u / ramp_s)) / 2 for u = min(t, length_s - t) below
+/// ramp_s, else 1 (C1 at both ends). Shared by the sine and the series drive.
+[[nodiscard]] double twin_envelope(double t_s, double length_s, double ramp_s) noexcept;
+
+/// One moving axis' measured displacement, for the series drive (drive.hpp): the channel's
+/// samples (NaN = missing) on the sensor run's time axis and the steady window its sine was
+/// fitted in.
+struct MeasuredTrace {
+  char axis = 'z';
+  std::string channel;             ///< e.g. "top.z", for the errors
+  std::vector<double> t_s;         ///< t = 0 at tick 0, as the fitted phase
+  std::vector<double> y_m;
+  double steady_start_s = 0.0, steady_end_s = 0.0;
+};
 
 /// The insertion seed of replica k: `seed` itself for k = 0 (so a one-replica twin is the twin of
 /// earlier versions), then seeds far apart in a 64-bit mix (splitmix64 of seed + k), so replicas
@@ -118,10 +141,14 @@ struct TwinMotionSamples {
 /// around at most `cycles` periods), measured stroboscopically once per cycle at the upward zero
 /// crossing of the reference axis (strobe_phase) and stopped by the settle rule, a rest,
 /// measurements at A, B, C and Eq. 8. Throws TwinError(vibration) when no axis moves or the cap
-/// leaves no room for the stop rule's two windows.
+/// leaves no room for the stop rule's two windows. With options.drive == Drive::series each axis
+/// replays its measured trace (series_motion_samples, drive.hpp) instead of its sine; the strobe
+/// still follows the fitted fundamental's phase. Throws TwinError(drive) when an axis has no
+/// trace or its trace cannot be replayed (naming the channel).
 [[nodiscard]] sim::SceneSpec vibrate_scene(const TwinBed& bed, const TwinOptions& options,
                                            const std::filesystem::path& base_dir, const std::string& checkpoint_path,
-                                           const std::vector<TwinAxis>& axes);
+                                           const std::vector<TwinAxis>& axes,
+                                           const std::vector<MeasuredTrace>& traces = {});
 /// When the twin reads the bed in each cycle (docs/twin.md "Stroboscopic series"): the reference
 /// axis is z when it moves, else the moving axis of lowest frequency; the strobe is its upward
 /// zero crossing (2 pi f t + phi = 0 mod 2 pi), where the container is back at its rest position
@@ -144,6 +171,6 @@ struct StrobePlan {
 [[nodiscard]] std::string scene_text(const sim::SceneSpec& scene, const std::filesystem::path& base_dir);
 
 /// What the scaled twin cannot represent (docs/twin.md), for the report and --json.
-[[nodiscard]] std::vector<std::string> twin_limitations(const TwinBed& bed);
+[[nodiscard]] std::vector<std::string> twin_limitations(const TwinBed& bed, Drive drive = Drive::sine);
 
 }  // namespace rigtwin::twin

@@ -26,6 +26,8 @@ struct MeasuredVibration {
   std::vector<MeasuredAxis> axes;
   /// The axes that move, as the twin's motion.
   [[nodiscard]] std::vector<TwinAxis> twin_axes() const;
+  /// The moving axes' measured displacement with their steady windows, for the series drive.
+  [[nodiscard]] std::vector<MeasuredTrace> traces() const;
 };
 
 /// Throws InputError("--experiment", ...) when the experiment has no complete sensor run (and

@@ -24,6 +24,7 @@ option(RIGTWIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(RIGTWIN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 option(RIGTWIN_FUZZ "Build libFuzzer harnesses (clang only)" OFF)
 option(RIGTWIN_TEST_PCH "Precompiled headers for the test executables (cmake/RigtwinPch.cmake)" ON)
+option(RIGTWIN_UNITY "Unity builds of the libraries and test executables (cmake/RigtwinWarnings.cmake)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RigtwinWarnings)

@@ -12,21 +12,46 @@ function(rigtwin_target_defaults target)
   endif()
 endfunction()
 
-# rigtwin_add_library(<name> SOURCES ... DEPS ...): one library per top-level
-# folder, public headers in <folder>/include/rigtwin/<name>/.
+# rigtwin_unity(<target> <batch>): a unity build in batches of <batch> files (RIGTWIN_UNITY, on
+# by default; 0 or 1: none). On 2 cores a cold `ci` build is CPU-bound from start to end (both
+# jobs busy 455 of its 467 s), so its wall time is its compile work / 2, and most of that work
+# was not a file's own code but what every file repeats: parsing and -O3 code generation of the
+# same gtest, Eigen, Boost.Asio, nlohmann/json, fmt and libstdc++ inline functions and templates.
+# A file in a unity target keeps its helpers in an anonymous namespace under names of its own (a
+# shared helper goes in a header); a file that cannot is left out with
+# SKIP_UNITY_BUILD_INCLUSION, as are files whose separate compile is the point (sim's kernels).
+function(rigtwin_unity target batch)
+  if(RIGTWIN_UNITY AND batch GREATER 1)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+  endif()
+endfunction()
+
+# rigtwin_add_library(<name> SOURCES ... DEPS ... [UNITY_BATCH <n>]): one library per top-level
+# folder, public headers in <folder>/include/rigtwin/<name>/. Unity batches of 8 unless
+# UNITY_BATCH says otherwise (0: none). Measured on the ci preset, 2026-12-17, CPU seconds of
+# every library file but sim's three kernel factories (which stay single): 286 s one file at a
+# time, 152 s in batches of 8 (sim 98 -> 40, daq 67 -> 41, twin 53 -> 22, db 23 -> 14,
+# model 14 -> 6; report did not gain and opts out).
 function(rigtwin_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "UNITY_BATCH" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(rigtwin_${name} STATIC ${ARG_SOURCES})
+  if(NOT DEFINED ARG_UNITY_BATCH)
+    set(ARG_UNITY_BATCH 8)
+  endif()
+  rigtwin_unity(rigtwin_${name} ${ARG_UNITY_BATCH})
   add_library(rigtwin::${name} ALIAS rigtwin_${name})
   target_include_directories(rigtwin_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(rigtwin_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   rigtwin_target_defaults(rigtwin_${name})
 endfunction()
 
-# rigtwin_add_test(<name> LABELS ... SOURCES ... DEPS ...): one GoogleTest
-# executable per module, each test registered with CTest and labelled.
+# rigtwin_add_test(<name> LABELS ... SOURCES ... DEPS ... [UNITY_BATCH <n>]): one GoogleTest
+# executable per module, each test registered with CTest and labelled. Unity batches of 6 unless
+# UNITY_BATCH says otherwise: a test file's own code is small beside the gtest, Eigen and
+# libstdc++ instantiations every file repeated at -O3 (test_sim: 12 files, 67 CPU s one at a
+# time, 25 s in two batches; all test executables: 476 -> 200 s with the shared PCH below).
 function(rigtwin_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;UNITY_BATCH" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_SOURCES)
     message(STATUS "rigtwin: ${name} has no test sources yet")
     return()
@@ -34,17 +59,20 @@ function(rigtwin_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   rigtwin_target_defaults(${name})
+  if(NOT DEFINED ARG_UNITY_BATCH)
+    set(ARG_UNITY_BATCH 6)
+  endif()
+  rigtwin_unity(${name} ${ARG_UNITY_BATCH})
+  # The shared test PCH (cmake/RigtwinPch.cmake) for every test of a rigtwin module; the one test
+  # that links none (test_app_browser: gtest and the standard library, one file) parses its
+  # headers itself, cheaper than building a PCH for one file.
   if(RIGTWIN_TEST_PCH)
-    set(pch_options "")
     foreach(dep IN LISTS ARG_DEPS)
       if(dep MATCHES "^rigtwin::")
-        list(APPEND pch_options EIGEN)
-      elseif(dep STREQUAL "nlohmann_json::nlohmann_json")
-        list(APPEND pch_options JSON)
+        rigtwin_test_pch(${name})
+        break()
       endif()
     endforeach()
-    list(REMOVE_DUPLICATES pch_options)
-    rigtwin_test_pch(${name} ${pch_options})
   endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)

@@ -26,3 +26,10 @@ target_link_libraries(rigtwin_sim_internal INTERFACE rigtwin::sim)
 set(RIGTWIN_SIM_SCENE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/scene.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/config.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/catalogue_material.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/motion.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/text_io.cpp PARENT_SCOPE)
+# Unity batches (cmake/RigtwinWarnings.cmake) for all but the three kernel factories, whose
+# separate compiles are the point: one normal law each, 24 kernels and ~33 CPU s per file, which
+# run beside the rest (in one batch they would be one 100-s compile at the end of the sim
+# library). build.cpp stays out too: its cPi and fmt() are also measure.cpp's and
+# stage_runner.cpp's.
+set_source_files_properties(src/kernel_factory_hertz_brilliantov.cpp src/kernel_factory_hertz_mindlin.cpp
+  src/kernel_factory_linear.cpp src/build.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -11,8 +11,6 @@ namespace rigtwin::db {
 
 namespace {
 
-std::optional<double> finite_or_null(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
-
 void require_json(Connection& db, const std::string& text, const std::string& field) {
   Statement st = db.prepare("SELECT json_valid(?)");
   st.bind(1, text);
@@ -71,12 +69,12 @@ std::vector<PredictionReplica> replicas_of(Connection& db, std::int64_t id) {
   return out;
 }
 
-constexpr const char* cSelect =
+constexpr const char* cPredictionSelect =
     "SELECT id, experiment_id, content_hash, code_version, created_at, quantity, extrapolated_to_s, value, u, "
     "u_replicas, u_extrapolation, raw_value, correction, law, replicas, particles, converged, detail_json "
     "FROM twin_predictions";
 
-PredictionRecord read_row(Connection& db, Statement& st) {
+PredictionRecord read_prediction_row(Connection& db, Statement& st) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   PredictionRecord r;
   r.id = st.column_int64(0);
@@ -117,11 +115,11 @@ std::int64_t insert_prediction(Connection& db, const PredictionRecord& r) {
   ins.bind(4, r.created_at.empty() ? utc_now_iso8601() : r.created_at);
   ins.bind(5, r.quantity);
   ins.bind(6, r.extrapolated_to_s);
-  ins.bind(7, finite_or_null(r.value));
-  ins.bind(8, finite_or_null(r.u));
-  ins.bind(9, finite_or_null(r.u_replicas));
-  ins.bind(10, finite_or_null(r.u_extrapolation));
-  ins.bind(11, finite_or_null(r.raw_value));
+  ins.bind(7, detail::finite_or_null(r.value));
+  ins.bind(8, detail::finite_or_null(r.u));
+  ins.bind(9, detail::finite_or_null(r.u_replicas));
+  ins.bind(10, detail::finite_or_null(r.u_extrapolation));
+  ins.bind(11, detail::finite_or_null(r.raw_value));
   ins.bind(12, r.correction);
   ins.bind(13, r.law);
   ins.bind(14, r.replicas);
@@ -138,8 +136,8 @@ std::int64_t insert_prediction(Connection& db, const PredictionRecord& r) {
     rep.bind(1, id);
     rep.bind(2, x.replica);
     rep.bind(3, x.simulation_id);
-    rep.bind(4, finite_or_null(x.value));
-    rep.bind(5, finite_or_null(x.u));
+    rep.bind(4, detail::finite_or_null(x.value));
+    rep.bind(5, detail::finite_or_null(x.u));
     rep.bind(6, x.law);
     rep.bind(7, x.converged ? 1 : 0);
     rep.bind(8, x.fit_json);
@@ -157,17 +155,17 @@ std::optional<std::int64_t> find_prediction_by_hash(Connection& db, const std::s
 }
 
 PredictionRecord get_prediction(Connection& db, std::int64_t id) {
-  Statement st = db.prepare(std::string(cSelect) + " WHERE id = ?");
+  Statement st = db.prepare(std::string(cPredictionSelect) + " WHERE id = ?");
   st.bind(1, id);
   if (!st.step()) throw InputError("prediction", "prediction " + std::to_string(id) + " not found");
-  return read_row(db, st);
+  return read_prediction_row(db, st);
 }
 
 std::vector<PredictionRecord> list_predictions(Connection& db, std::optional<std::int64_t> experiment_id) {
-  Statement st = db.prepare(std::string(cSelect) + (experiment_id ? " WHERE experiment_id = ?" : "") + " ORDER BY id");
+  Statement st = db.prepare(std::string(cPredictionSelect) + (experiment_id ? " WHERE experiment_id = ?" : "") + " ORDER BY id");
   if (experiment_id) st.bind(1, *experiment_id);
   std::vector<PredictionRecord> out;
-  while (st.step()) out.push_back(read_row(db, st));
+  while (st.step()) out.push_back(read_prediction_row(db, st));
   return out;
 }
 

@@ -38,9 +38,6 @@ std::string hex16(std::uint64_t h) {
   return buf;
 }
 
-std::optional<double> finite_or_null(double v) {
-  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
-}
 
 void require_row(Connection& db, const char* table, std::optional<std::int64_t> id, const char* field) {
   if (!id) return;
@@ -219,13 +216,13 @@ std::int64_t insert_simulation(Connection& db, const SimulationRecord& r) {
   }
   Statement res = db.prepare("INSERT INTO simulation_results (simulation_id, key, value, unit) VALUES (?, ?, ?, ?)");
   for (const auto& v : r.results) {
-    res.bind(1, id).bind(2, v.key).bind(3, finite_or_null(v.value)).bind(4, v.unit);
+    res.bind(1, id).bind(2, v.key).bind(3, detail::finite_or_null(v.value)).bind(4, v.unit);
     res.run();
   }
   Statement ser = db.prepare("INSERT INTO simulation_series (simulation_id, name, t_s, value) VALUES (?, ?, ?, ?)");
   for (const auto& s : r.series) {
     for (std::size_t i = 0; i < s.t_s.size(); ++i) {
-      ser.bind(1, id).bind(2, s.name).bind(3, s.t_s[i]).bind(4, finite_or_null(s.values[i]));
+      ser.bind(1, id).bind(2, s.name).bind(3, s.t_s[i]).bind(4, detail::finite_or_null(s.values[i]));
       ser.run();
     }
   }

@@ -29,6 +29,11 @@ inline double require_non_negative(double v, const std::string& field) {
   return v;
 }
 
+/// A value for a nullable REAL column: NaN and infinities are stored as NULL ("not measurable").
+inline std::optional<double> finite_or_null(double v) {
+  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+}
+
 inline double require_finite(double v, const std::string& field) {
   if (!std::isfinite(v)) throw InputError(field, "must be a finite number, got " + fmt_num(v));
   return v;

@@ -15,7 +15,7 @@
 namespace rigtwin::sim {
 namespace {
 
-std::string fmt_g(double v) {
+std::string stage_number_text(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
@@ -260,9 +260,9 @@ StageSpec read_stage(TomlReader& t, const std::filesystem::path& base) {
       t.fail("settle_tolerance", "needs a tolerance > 0 when settle_window_cycles is given");
     }
     if (s.settle_window_cycles > 0.0 && s.strobe_first_s + 2.0 * s.settle_window_cycles * s.strobe_period_s > s.max_time_s) {
-      t.fail("settle_window_cycles", "the stop rule compares two windows of " + fmt_g(s.settle_window_cycles) +
+      t.fail("settle_window_cycles", "the stop rule compares two windows of " + stage_number_text(s.settle_window_cycles) +
                                          " strobe readings, which take longer than the stage (max_time_s " +
-                                         fmt_g(s.max_time_s) + " s): lengthen the stage or shorten the window");
+                                         stage_number_text(s.max_time_s) + " s): lengthen the stage or shorten the window");
     }
     if (std::isfinite(fmin)) s.cycles = s.max_time_s * fmin;
   }

@@ -15,9 +15,8 @@ if(TEST_SOURCES)
     nlohmann_json::nlohmann_json LABELS "cli;app" TIMEOUT 300)
   target_compile_definitions(test_app PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>"
     RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # Unity batches of 6: the CLI tests share gtest, nlohmann/json and their fixtures, whose
-  # instantiations were most of each file's compile time.
-  set_target_properties(test_app PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  # In unity batches of 6 like every test executable (rigtwin_add_test): the CLI tests share gtest,
+  # nlohmann/json and their fixtures, whose instantiations were most of each file's compile time.
   target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_dependencies(test_app rigtwin)
 endif()

@@ -12,7 +12,7 @@
 namespace rigtwin::daq {
 namespace {
 
-ReadBatch feed_all(LogLineParser& p, std::initializer_list<const char*> lines) {
+ReadBatch feed_c_strings(LogLineParser& p, std::initializer_list<const char*> lines) {
   ReadBatch out;
   for (const char* l : lines) p.feed(l, out);
   p.finish(out);
@@ -23,7 +23,7 @@ ReadBatch feed_all(LogLineParser& p, std::initializer_list<const char*> lines) {
 // were each within the old ±9e18-tick limit, but their difference was not.
 TEST(FuzzRegression, TimesWhoseDifferenceOverflowsAreRejectedNotComputed) {
   LogLineParser p("fuzz.csv");
-  const auto out = feed_all(p, {"time_s,top.x_mm", "8.9e12,1", "-8.9e12,2", "0,3", "0.001,4"});
+  const auto out = feed_c_strings(p, {"time_s,top.x_mm", "8.9e12,1", "-8.9e12,2", "0,3", "0.001,4"});
   ASSERT_EQ(out.errors.size(), 2u);
   EXPECT_EQ(out.errors[0].line_number, 2);
   EXPECT_NE(out.errors[0].reason.find("time_s: out of range"), std::string::npos) << out.errors[0].reason;

@@ -24,7 +24,7 @@ SensorRunInfo one_channel() {
   return info;
 }
 
-std::string read_line(int fd) {
+std::string read_pipe_line(int fd) {
   std::string s;
   char c = 0;
   while (::read(fd, &c, 1) == 1 && c != '\n') s += c;
@@ -80,7 +80,7 @@ TEST(RunLiveness, AnotherProcessRecordingIsNotAbortedUntilItIsKilled) {
     ::_exit(0);
   }
   ::close(pipefd[1]);
-  const std::int64_t run = std::stoll(read_line(pipefd[0]));
+  const std::int64_t run = std::stoll(read_pipe_line(pipefd[0]));
   ::close(pipefd[0]);
   Connection db = open_database(file);
   EXPECT_EQ(mark_stale_runs_aborted(db), 0);  // the other recorder is alive

@@ -9,11 +9,12 @@
 
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/psd.hpp"
+#include "units.hpp"
 
 namespace rigtwin::model {
 namespace {
 
-constexpr double um = 1e-6;
+using test::um;
 constexpr double cPi = 3.14159265358979323846;
 
 double phi(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2.0 * cPi); }

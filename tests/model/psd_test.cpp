@@ -12,11 +12,12 @@
 #include <vector>
 
 #include "rigtwin/model/error.hpp"
+#include "units.hpp"
 
 namespace rigtwin::model {
 namespace {
 
-constexpr double um = 1e-6;
+using test::um;
 
 TEST(Psd, InverseNormalMatchesTabulatedQuantiles) {
   // Reference values: standard normal quantiles to 16 digits (e.g. Wichura, AS 241, Appl.

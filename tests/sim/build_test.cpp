@@ -13,12 +13,13 @@
 
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/dump_file.hpp"
+#include "test_data.hpp"
 
 namespace rigtwin::sim {
 namespace {
 
-const std::filesystem::path cData = RIGTWIN_SIM_TEST_DATA;
-const std::filesystem::path cExamples = cData / ".." / ".." / ".." / "examples" / "scenes";
+using test::cData;
+using test::cExamples;
 
 std::string scene_text(int count, const std::string& extra = "") {
   return R"(

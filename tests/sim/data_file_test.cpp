@@ -15,11 +15,12 @@
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/dump_file.hpp"
 #include "rigtwin/sim/measure.hpp"
+#include "test_data.hpp"
 
 namespace rigtwin::sim {
 namespace {
 
-const std::filesystem::path cData = RIGTWIN_SIM_TEST_DATA;
+using test::cData;
 
 std::string error_where(const std::string& text) {
   try {

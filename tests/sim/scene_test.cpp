@@ -9,12 +9,13 @@
 #include <string>
 
 #include "rigtwin/model/error.hpp"
+#include "test_data.hpp"
 
 namespace rigtwin::sim {
 namespace {
 
-const std::filesystem::path cData = RIGTWIN_SIM_TEST_DATA;
-const std::filesystem::path cExamples = cData / ".." / ".." / ".." / "examples" / "scenes";
+using test::cData;
+using test::cExamples;
 
 const std::string cBase = R"(
 [[materials]]

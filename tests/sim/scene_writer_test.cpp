@@ -18,12 +18,13 @@
 #include <vector>
 
 #include "rigtwin/model/error.hpp"
+#include "test_data.hpp"
 
 namespace rigtwin::sim {
 namespace {
 
-const std::filesystem::path cData = RIGTWIN_SIM_TEST_DATA;
-const std::filesystem::path cExamples = cData / ".." / ".." / ".." / "examples" / "scenes";
+using test::cData;
+using test::cExamples;
 const std::filesystem::path cDataFile = cData / "gauss_n1500_dc4p5mm.data";
 
 // The first line where two texts differ, for failure messages.

@@ -13,7 +13,6 @@
 namespace rigtwin::twin {
 namespace {
 
-constexpr double cPi = std::numbers::pi;
 /// A cut-off that would lie above this fraction of the sampling rate is lowered to it: the
 /// bilinear transform squeezes the response near Nyquist, and above it nothing is left to remove.
 constexpr double cMaxCutoffOfRate = 0.4;
@@ -39,7 +38,7 @@ struct UniformRecord {
 
 UniformRecord uniform_record(const MeasuredTrace& tr, const TwinAxis& fit) {
   const double f = fit.frequency_hz;
-  auto sine = [&](double t) { return fit.amplitude_m * std::sin(2.0 * cPi * f * t + fit.phase_rad); };
+  auto sine = [&](double t) { return fit.amplitude_m * std::sin(2.0 * std::numbers::pi * f * t + fit.phase_rad); };
   std::vector<double> tt, yy, steps;
   double last_t = std::nan("");
   for (std::size_t i = 0; i < tr.t_s.size(); ++i) {
@@ -164,7 +163,7 @@ TwinMotionSamples series_motion_samples(const MeasuredTrace& tr, const TwinAxis&
     const double u = t - k * stretch_s;
     if (k >= 1.0 && u < period) {
       // The seam: the stretch's continuation fades into its start (C1 weight).
-      const double c = 0.5 * (1.0 - std::cos(cPi * u / period));
+      const double c = 0.5 * (1.0 - std::cos(std::numbers::pi * u / period));
       return (1.0 - c) * y.at(first + stretch_s + u) + c * y.at(first + u) - offset;
     }
     return y.at(first + u) - offset;

@@ -13,7 +13,6 @@
 namespace rigtwin::twin {
 namespace {
 
-constexpr double cPi = std::numbers::pi;
 
 /// One second-order section, transposed direct form II.
 struct Biquad {
@@ -24,9 +23,9 @@ struct Biquad {
 /// Q = 1 / (2 cos(pi / 8)) and 1 / (2 cos(3 pi / 8)); bilinear transform with K = tan(pi fc / fs)
 /// (pre-warped, so the -3 dB point of one pass is at fc exactly; R. Bristow-Johnson's cookbook).
 std::array<Biquad, 2> butterworth4(double fs, double fc) {
-  const double k = std::tan(cPi * fc / fs);
+  const double k = std::tan(std::numbers::pi * fc / fs);
   std::array<Biquad, 2> s;
-  const std::array<double, 2> q{1.0 / (2.0 * std::cos(cPi / 8.0)), 1.0 / (2.0 * std::cos(3.0 * cPi / 8.0))};
+  const std::array<double, 2> q{1.0 / (2.0 * std::cos(std::numbers::pi / 8.0)), 1.0 / (2.0 * std::cos(3.0 * std::numbers::pi / 8.0))};
   for (std::size_t i = 0; i < 2; ++i) {
     const double norm = 1.0 / (1.0 + k / q[i] + k * k);
     s[i].b0 = k * k * norm;
@@ -58,7 +57,7 @@ void run_sections(const std::array<Biquad, 2>& sections, std::vector<double>& x)
 }  // namespace
 
 double zero_phase_lowpass_gain(double f, double fs, double fc) {
-  const double r = std::tan(cPi * f / fs) / std::tan(cPi * fc / fs);
+  const double r = std::tan(std::numbers::pi * f / fs) / std::tan(std::numbers::pi * fc / fs);
   return 1.0 / (1.0 + std::pow(r, 8));
 }
 

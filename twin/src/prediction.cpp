@@ -12,12 +12,14 @@
 
 #include "rigtwin/twin/error.hpp"
 #include "rigtwin/twin/run.hpp"
+#include "run_record.hpp"
 
 namespace rigtwin::twin {
 
 namespace {
 
-constexpr double cNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::cNaN;
+
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 

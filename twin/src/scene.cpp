@@ -18,7 +18,6 @@
 namespace rigtwin::twin {
 namespace {
 
-constexpr double cPi = std::numbers::pi;
 constexpr const auto& cPositions_m = model::cPaperPositionHeights_m;  // A, B, C (Sec. 4.1)
 /// Rayleigh fraction the softened modulus is fitted to (0.25 t_R of the smallest particle).
 constexpr double cRayleighFraction = 0.25;
@@ -132,8 +131,8 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
                                               d_limit * 1e3));
   }
   // Particles in the real bed: phi_before V_bed / <pi d^3 / 6>; the twin keeps phi and shape.
-  const double v_particle = cPi / 6.0 * mean_d3;
-  const double n_real = packing_before * cPi / 4.0 * c.inner_diameter_m * c.inner_diameter_m * fill_height_m / v_particle;
+  const double v_particle = std::numbers::pi / 6.0 * mean_d3;
+  const double n_real = packing_before * std::numbers::pi / 4.0 * c.inner_diameter_m * c.inner_diameter_m * fill_height_m / v_particle;
   double s = std::cbrt(static_cast<double>(o.target_particles) / n_real);
   if (s * c.inner_diameter_m < d_limit) {
     s = d_limit / c.inner_diameter_m;
@@ -192,7 +191,7 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
 
 double twin_envelope(double t, double length_s, double ramp_s) noexcept {
   const double edge = std::min(t, length_s - t);
-  return edge < ramp_s ? 0.5 * (1.0 - std::cos(cPi * edge / ramp_s)) : 1.0;
+  return edge < ramp_s ? 0.5 * (1.0 - std::cos(std::numbers::pi * edge / ramp_s)) : 1.0;
 }
 
 TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double ramp_s) {
@@ -216,7 +215,7 @@ TwinMotionSamples twin_motion_samples(const TwinAxis& a, double length_s, double
     const double env = twin_envelope(t, length_s, ramp_s);
     if (!m.times_s.empty() && !(t > m.times_s.back())) continue;  // times strictly increasing
     m.times_s.push_back(t);
-    m.displacement_m.push_back(a.amplitude_m * env * std::sin(2.0 * cPi * a.frequency_hz * t + a.phase_rad));
+    m.displacement_m.push_back(a.amplitude_m * env * std::sin(2.0 * std::numbers::pi * a.frequency_hz * t + a.phase_rad));
   }
   m.displacement_m.back() = 0.0;
   return m;

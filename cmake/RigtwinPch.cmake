@@ -8,15 +8,15 @@
 # One PCH, built once by a small object library (rigtwin_test_pch) and shared by every test
 # executable (REUSE_FROM), not one per executable: the .gch is 180 MB of gtest, Eigen and
 # libstdc++ state and ~9 CPU s to build, and the 13 test executables of the ci preset built 13
-# identical ones: 157 of the 941 job-seconds of a cold `ci` build (2026-12-17, idle, 2 cores). nlohmann/json
-# is no longer in it: only test_app includes it, in two unity batches, cheaper than a second PCH
-# (13 CPU s). GCC accepts a PCH whose build differs from the TU's in -D definitions the headers
-# never test (RIGTWIN_SOURCE_DIR, SPDLOG_*, BOOST_ALL_NO_LIB) and in optimisation flags, and the
-# TU's flags are the ones that generate code (checked: a TU at -ffp-contract=off, as rigtwin::sim
-# makes its users, emits no FMA from an inline template of a PCH built without it). Anything that
-# changes what the headers mean (-fopenmp, a sanitizer: _OPENMP, __SANITIZE_ADDRESS__) makes GCC
-# refuse the PCH, which CMake's -Winvalid-pch and our -Werror turn into a failed build, never
-# into a silently different one.
+# identical ones: 157 of the 941 job-seconds of a cold `ci` build (2026-12-17, idle, 2 cores),
+# 8 s now. nlohmann/json is no longer in it: only test_app includes it, in two unity batches,
+# which parse it for less than a second PCH costs (13 CPU s). GCC accepts a PCH whose build
+# differs from the TU's in -D definitions the headers never test (RIGTWIN_SOURCE_DIR, SPDLOG_*,
+# BOOST_ALL_NO_LIB) and in optimisation flags, and the TU's flags are the ones that generate code
+# (checked: a TU at -ffp-contract=off, as rigtwin::sim makes its users, emits no FMA from an
+# inline template of a PCH built without it). Anything that changes what the headers mean
+# (-fopenmp, a sanitizer: _OPENMP, __SANITIZE_ADDRESS__) makes GCC refuse the PCH, which CMake's
+# -Winvalid-pch and our -Werror turn into a failed build, never into a silently different one.
 set(RIGTWIN_TEST_PCH_HEADERS
   <gtest/gtest.h>
   <algorithm> <array> <chrono> <cmath> <cstdint> <cstring> <filesystem> <fstream> <functional> <map>

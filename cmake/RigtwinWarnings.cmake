@@ -14,9 +14,10 @@ endfunction()
 
 # rigtwin_unity(<target> <batch>): a unity build in batches of <batch> files (RIGTWIN_UNITY, on
 # by default; 0 or 1: none). On 2 cores a cold `ci` build is CPU-bound from start to end (both
-# jobs busy 455 of its 467 s), so its wall time is its compile work / 2, and most of that work
-# was not a file's own code but what every file repeats: parsing and -O3 code generation of the
-# same gtest, Eigen, Boost.Asio, nlohmann/json, fmt and libstdc++ inline functions and templates.
+# jobs busy 455 of its 467 s) and has no long chain of dependent steps (objects wait for no
+# library, only links do), so its wall time is its compile work / 2; and most of that work was
+# not a file's own code but what every file repeats: parsing and -O3 code generation of the same
+# gtest, Eigen, Boost.Asio, nlohmann/json, fmt and libstdc++ inline functions and templates.
 # A file in a unity target keeps its helpers in an anonymous namespace under names of its own (a
 # shared helper goes in a header); a file that cannot is left out with
 # SKIP_UNITY_BUILD_INCLUSION, as are files whose separate compile is the point (sim's kernels).
@@ -28,10 +29,11 @@ endfunction()
 
 # rigtwin_add_library(<name> SOURCES ... DEPS ... [UNITY_BATCH <n>]): one library per top-level
 # folder, public headers in <folder>/include/rigtwin/<name>/. Unity batches of 8 unless
-# UNITY_BATCH says otherwise (0: none). Measured on the ci preset, 2026-12-17, CPU seconds of
-# every library file but sim's three kernel factories (which stay single): 286 s one file at a
-# time, 152 s in batches of 8 (sim 98 -> 40, daq 67 -> 41, twin 53 -> 22, db 23 -> 14,
-# model 14 -> 6; report did not gain and opts out).
+# UNITY_BATCH says otherwise (0: none). Cold `ci` build of fbe8b4c's tree, idle, 2 cores,
+# 2026-12-17, job-seconds (.ninja_log) of every library file but sim's three kernel factories
+# (which stay single): 226 s one file at a time, 105 s in batches of 8 (sim 81 -> 34,
+# daq 68 -> 34, twin 47 -> 20, db 20 -> 12, model 9 -> 5). report gained too little to be worth
+# it and opts out.
 function(rigtwin_add_library name)
   cmake_parse_arguments(ARG "" "UNITY_BATCH" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(rigtwin_${name} STATIC ${ARG_SOURCES})
@@ -48,8 +50,10 @@ endfunction()
 # rigtwin_add_test(<name> LABELS ... SOURCES ... DEPS ... [UNITY_BATCH <n>]): one GoogleTest
 # executable per module, each test registered with CTest and labelled. Unity batches of 6 unless
 # UNITY_BATCH says otherwise: a test file's own code is small beside the gtest, Eigen and
-# libstdc++ instantiations every file repeated at -O3 (test_sim: 12 files, 67 CPU s one at a
-# time, 25 s in two batches; all test executables: 476 -> 200 s with the shared PCH below).
+# libstdc++ instantiations every file repeated at -O3. Same build as above: test_sim's 12 files
+# 68 s one at a time, 18 s in two batches; the objects of all 13 test executables 306 -> 136 s
+# (and their PCHs 157 -> 8 s: one shared, cmake/RigtwinPch.cmake). One batch per executable
+# would save a few seconds more, at the price of recompiling all of it for each edited file.
 function(rigtwin_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;UNITY_BATCH" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT ARG_SOURCES)

@@ -4,6 +4,7 @@
 // F = A_H R*/(6 s^2), s >= D_min, zero beyond the 1 um cut-off.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -72,6 +73,33 @@ TEST(JkrAdhesion, PullOffForceAndBreakingOverlap) {
   // ...and forms again only at touching.
   EXPECT_TRUE(Jkr::evaluate(p, at_overlap(1e-12), s).active);
   EXPECT_TRUE(Jkr::evaluate(p, at_overlap(0.5 * xic), s).active);
+}
+
+// The contact radius solves the JKR relation xi = a^2/R* - sqrt(2 pi w a / Y*) (Johnson, Kendall &
+// Roberts 1971; Maugis, Contact, Adhesion and Rupture of Elastic Solids, 2000, Eq. 5.109) on the
+// stable branch, over eight decades of R*, Y*, w and from xi_c to 1e4 |xi_c|: residual below
+// 1e-13 of the overlap scale a^2/R*, a beyond the turning point a_c = (pi w R*^2 / (8 Y*))^{1/3}.
+TEST(JkrAdhesion, ContactRadiusSolvesTheJkrRelation) {
+  int checked = 0;
+  for (const double r : {1e-7, 1e-5, 1e-3}) {
+    for (const double y : {1e4, 1e7, 1e11}) {
+      for (const double w : {1e-6, 1e-2, 1.0}) {
+        const double xic = jkr_break_overlap(r, y, w);
+        const double ac = std::cbrt(std::numbers::pi * w * r * r / (8.0 * y));
+        for (const double q : {0.999, 0.9, 0.5, 0.0, -0.5, -3.0, -30.0, -1e3, -1e4}) {
+          const double xi = q * xic;  // q > 0: negative overlap (a bonded pair pulled apart)
+          const double a = jkr_contact_radius(xi, r, y, w);
+          const double residual = a * a / r - std::sqrt(2.0 * std::numbers::pi * w * a / y) - xi;
+          EXPECT_LE(std::abs(residual), 1e-13 * std::max(a * a / r, std::abs(xi))) << "R* " << r << " Y* " << y << " w " << w << " xi " << xi;
+          EXPECT_GE(a, ac * (1.0 - 1e-9)) << "the stable branch";
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 243);
+  // w = 0 is Hertz: a = sqrt(R* xi).
+  EXPECT_NEAR(jkr_contact_radius(1e-8, 1e-5, 1e9, 0.0), std::sqrt(1e-13), 1e-15 * std::sqrt(1e-13));
 }
 
 TEST(JkrAdhesion, ZeroLoadOverlapInEngine) {

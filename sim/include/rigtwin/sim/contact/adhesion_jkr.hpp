@@ -8,6 +8,7 @@
 // the elastic part is then exactly JKR, and the normal law's damping is kept. The Coulomb load is
 // |F_n + 2 F_c| (Thornton; LAMMPS granular jkr), via friction_offset.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -17,22 +18,38 @@
 
 namespace rigtwin::sim::contact {
 
-/// JKR contact radius a (m) for overlap xi on the stable branch (a >= a at xi_c); Newton on the
-/// convex f(a) = a^2/R - sqrt(2 pi w a / Y) - xi from the right converges monotonically.
+/// Cube root to about 4 % (x > 0 and normal): the exponent divided by three in the bit pattern
+/// (Kahan's cbrt seed; the constant centres the error). A starting value only: glibc's cbrt took a
+/// fifth of a JKR bed's run time (perf, docs/performance.md "JKR contact radius").
+[[nodiscard]] inline double cbrt_seed(double inX) noexcept {
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(inX) / 3u + 0x2A9F7893782DA1CEull);
+}
+
+/// JKR contact radius a (m) for overlap xi on the stable branch (a >= a at xi_c).
+/// Newton on g(u) = u^4/R - c u - xi with u = sqrt(a) (xi = a^2/R - c sqrt(a), c = sqrt(2 pi w / Y)):
+/// a polynomial, so no square root per step, convex and increasing beyond the turning point, so
+/// from a start right of the root it converges monotonically. The start is the two limits joined:
+/// a = a_w at xi = 0 (a_w^3 = c^2 R^2) and a = a_H + a_w^{3/2} / (2 sqrt(a_H)) for xi >> a_w^2 / R
+/// (a_H = sqrt(R xi), Hertz), 5 % high to cover the seed's error. Four steps on average where the
+/// Newton in a from a_H + 2 a_w took six, each with a root and two divisions; the result agrees
+/// to 1e-15 (tests/sim/adhesion_law_test.cpp). The last step is taken once |step| <= 1e-8 u: its
+/// error is then the square of that.
 [[nodiscard]] inline double jkr_contact_radius(double inXi, double inR, double inY, double inW) noexcept {
   const double c = std::sqrt(2.0 * std::numbers::pi * inW / inY);
-  const double aw = std::cbrt(2.0 * std::numbers::pi * inW * inR * inR / inY);  // a^2/R = c sqrt(a)
-  double a = std::sqrt(inR * std::max(inXi, 0.0)) + 2.0 * aw;
+  const double aw = cbrt_seed(c * c * inR * inR);
+  const double ah = std::sqrt(inR * std::max(inXi, 0.0));
+  double u = std::sqrt(1.05 * (ah + aw / (1.0 + 2.0 * std::sqrt(ah / aw))));
+  const double inv_r = 1.0 / inR;
   for (int k = 0; k < 60; ++k) {
-    const double sa = std::sqrt(a);
-    const double f = a * a / inR - c * sa - inXi;
-    const double df = 2.0 * a / inR - 0.5 * c / sa;
-    if (!(df > 0.0)) break;  // reached the turning point a_c
-    const double step = f / df;
-    a -= step;
-    if (std::abs(step) <= 1e-15 * a) break;
+    const double u2 = u * u;
+    const double g = u2 * u2 * inv_r - c * u - inXi;
+    const double dg = 4.0 * u2 * u * inv_r - c;
+    if (!(dg > 0.0)) break;  // reached the turning point a_c
+    const double step = g / dg;
+    u -= step;
+    if (std::abs(step) <= 1e-8 * u) break;
   }
-  return a;
+  return u * u;
 }
 
 /// F_JKR (positive repulsive) at contact radius a.

@@ -44,6 +44,12 @@ void add_twin_drive_option(CLI::App* cmd, TwinCliArgs& a) {
                                       "series (its measured displacement, low-pass filtered at 5 f and replayed: "
                                       "harmonics and beats kept)")
       ->capture_default_str();
+  cmd->add_option("--container-correction", a.container_correction,
+                  "the prediction mapped onto the real container (wall-layer: the twin's looser layers at its side "
+                  "wall, floor and surface keep their thickness in diameters, docs/twin.md) or not (none); the raw "
+                  "value is stored and printed either way")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "wall-layer"}));
 }
 
 twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
@@ -59,6 +65,8 @@ twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
   } catch (const rigtwin::twin::TwinError& e) {
     throw InputError("--drive", e.message());
   }
+  o.container_correction =
+      a.container_correction == "none" ? twin::ContainerCorrection::none : twin::ContainerCorrection::wall_layer;
   if (a.settle_window_cycles != 0.0 &&
       (a.settle_window_cycles < 2.0 || a.settle_window_cycles != std::floor(a.settle_window_cycles))) {
     throw InputError("--settle-window-cycles", fmt::format("a whole number of cycles >= 2 (or 0 for no stop rule), "
@@ -153,6 +161,11 @@ nlohmann::json prediction_json(const db::PredictionRecord& r, bool reused) {
                    {"code_version", r.code_version}};
   const auto detail = nlohmann::json::parse(r.detail_json, nullptr, false);
   if (!detail.is_discarded() && detail.contains("u_contains")) j["u_contains"] = detail["u_contains"];
+  if (!detail.is_discarded() && detail.contains("container_correction")) {
+    j["container_correction"] = detail["container_correction"];
+    j["u_correction"] = detail.value("u_correction", nlohmann::json(nullptr));
+    j["replica_container_corrections"] = detail.value("replica_corrections", nlohmann::json::array());
+  }
   return j;
 }
 

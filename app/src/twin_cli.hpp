@@ -26,6 +26,7 @@ struct TwinCliArgs {
   double settle_tolerance = 1.0;
   std::uint64_t seed = 12345;
   std::string drive = "sine";      ///< --drive sine|series (`twin run` only: a sweep has no trace)
+  std::string container_correction = "wall-layer";  ///< --container-correction none|wall-layer (`twin run`)
 };
 
 void add_twin_size_options(CLI::App* cmd, TwinCliArgs& args);

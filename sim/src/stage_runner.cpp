@@ -146,6 +146,20 @@ Measurements measure_bed(const Simulation& sim, const SceneSpec& s, double dmean
   return m;
 }
 
+RadialProfile measure_radial_profile(const Simulation& sim, const SceneSpec& s, double layer_m, double shell_width_m) {
+  const SphereArrays a = sphere_arrays(sim.particles());
+  const double rc = 0.5 * s.container.diameter_m;
+  if (a.r.empty()) return RadialProfile{rc, shell_width_m, 0.0, 0.0, {}};
+  const Vec3 side = wall_displacement(sim, "side");
+  const double floor = s.container.floor_z_m + wall_displacement(sim, "floor").z;
+  std::vector<double> zs(a.z.begin(), a.z.end());
+  const auto k = std::min(zs.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(zs.size())));
+  std::nth_element(zs.begin(), zs.begin() + static_cast<std::ptrdiff_t>(k), zs.end());
+  const double z_lo = floor + layer_m, z_hi = zs[k] - layer_m;
+  if (!(z_hi > z_lo)) return RadialProfile{rc, shell_width_m, z_lo, z_hi, {}};
+  return radial_profile(a.span(), rc, shell_width_m, z_lo, z_hi, side.x, side.y);
+}
+
 RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
   const auto wall0 = std::chrono::steady_clock::now();
   BuiltScene b = build_scene(s);

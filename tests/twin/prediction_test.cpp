@@ -73,6 +73,33 @@ TEST(TwinPrediction, ReplicasCombineIntoAValueWithinItsUncertainty) {
   EXPECT_NE(predict(runs, 20.0, std::nullopt, "0.0.0+gtest").record.content_hash, r.content_hash);
 }
 
+// The container correction (docs/twin.md "The container's size"): each replica's run stores its
+// correction; the prediction adds their mean, its u holds their standard error, raw_value keeps
+// the twin's own value, and asking for no correction (or a replica without one) leaves it raw.
+TEST(TwinPrediction, ContainerCorrectionShiftsTheValueAndJoinsU) {
+  std::vector<db::SimulationRecord> runs = {synthetic_run(1, 120, 5e-4, true), synthetic_run(2, 120, 5e-4, true),
+                                            synthetic_run(3, 120, 5e-4, true)};
+  const std::vector<double> c = {0.060, 0.066, 0.069};
+  for (std::size_t k = 0; k < runs.size(); ++k) runs[k].results.push_back({cContainerCorrectionResult, c[k], ""});
+  const db::PredictionRecord raw = predict(runs, 30.0, std::nullopt, "v", ContainerCorrection::none).record;
+  const db::PredictionRecord cor = predict(runs, 30.0, std::nullopt, "v").record;
+  EXPECT_EQ(raw.correction, "none");
+  EXPECT_DOUBLE_EQ(raw.value, raw.raw_value);
+  EXPECT_EQ(cor.correction, "wall_layer");
+  EXPECT_DOUBLE_EQ(cor.raw_value, raw.value);
+  const double mean = (c[0] + c[1] + c[2]) / 3.0;
+  EXPECT_NEAR(cor.value, raw.value + mean, 1e-15);
+  double var = 0.0;
+  for (const double x : c) var += (x - mean) * (x - mean);
+  const double u_corr = std::sqrt(var / 2.0 / 3.0);
+  EXPECT_NEAR(cor.u, std::sqrt(raw.u * raw.u + u_corr * u_corr), 1e-15);
+  EXPECT_NE(cor.content_hash, raw.content_hash);
+  EXPECT_NE(prediction_line(cor).find("in the real container"), std::string::npos) << prediction_line(cor);
+  // One replica without a correction (its bed had no core): no correction at all, said so.
+  runs[1].results.pop_back();
+  EXPECT_EQ(predict(runs, 30.0, std::nullopt, "v").record.correction, "none");
+}
+
 TEST(TwinPrediction, OneReplicaHasNoScatterTerm) {
   const TwinPrediction p = predict({synthetic_run(4, 80, 5e-4, true)}, 10.0, std::nullopt, "v");
   EXPECT_EQ(p.record.u_replicas, 0.0);

@@ -82,7 +82,7 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
   }
   t.bed = t.beds.front();
   t.run = t.runs.front();
-  t.prediction = predict(records, duration_s, experiment_id, ctx.code_version);
+  t.prediction = predict(records, duration_s, experiment_id, ctx.code_version, o.container_correction);
   store_prediction(conn, t.prediction);
   spdlog::info("experiment {}: {}", experiment_id, prediction_line(t.prediction.record));
   return t;

@@ -113,7 +113,8 @@ std::string law_label(const std::string& law) {
 }
 
 TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double duration_s,
-                       std::optional<std::int64_t> experiment_id, const std::string& code_version) {
+                       std::optional<std::int64_t> experiment_id, const std::string& code_version,
+                       ContainerCorrection inCorrection) {
   if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
     throw TwinError(Subject::duration,
                     fmt::format("the prediction extrapolates to the experiment's vibration duration, which is not "
@@ -124,7 +125,7 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   TwinPrediction p;
   std::vector<std::string> hashes{"prediction", code_version, fmt::format("{:.17g}", duration_s)};
   std::map<std::string, int> law_votes;
-  std::vector<double> values, us;
+  std::vector<double> values, us, corrections;
   bool all_converged = true;
   std::int64_t particles = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -154,6 +155,7 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
       f.failure = fmt::format("{} readings: {}", f.t_s.size(), e.what());
     }
     if (!f.prediction && f.converged) f.plateau = settled_plateau(run, f.rho);
+    if (f.prediction || f.plateau) corrections.push_back(run.result(cContainerCorrectionResult).value_or(cNaN));
     if (f.prediction) {
       values.push_back(f.prediction->rho);
       us.push_back(f.prediction->u);
@@ -181,6 +183,15 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   for (const double v : values) var += (v - mean) * (v - mean);
   const double u_rep = values.size() > 1 ? std::sqrt(var / (n - 1.0) / n) : 0.0;
   const double u_ext = std::sqrt(u2);
+  // The container correction (run.cpp, model/wall_layer.hpp): each usable replica's, from its bed
+  // after the rest; their mean shifts the prediction and their standard error joins u.
+  const bool correct = inCorrection == ContainerCorrection::wall_layer &&
+                       std::all_of(corrections.begin(), corrections.end(), [](double c) { return std::isfinite(c); });
+  double c_mean = 0.0, c_var = 0.0;
+  for (const double c : corrections) c_mean += c / n;
+  for (const double c : corrections) c_var += (c - c_mean) * (c - c_mean);
+  const double u_corr = correct && corrections.size() > 1 ? std::sqrt(c_var / (n - 1.0) / n) : 0.0;
+  hashes.push_back(correct ? "wall_layer" : "none");
 
   db::PredictionRecord& r = p.record;
   r.experiment_id = experiment_id;
@@ -189,12 +200,12 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   r.content_hash = db::content_hash({joined});
   r.code_version = code_version;
   r.extrapolated_to_s = duration_s;
-  r.value = mean;
   r.raw_value = mean;
-  r.correction = "none";
+  r.value = correct ? mean + c_mean : mean;
+  r.correction = correct ? "wall_layer" : "none";
   r.u_replicas = u_rep;
   r.u_extrapolation = u_ext;
-  r.u = std::hypot(u_rep, u_ext);
+  r.u = std::sqrt(u_rep * u_rep + u_ext * u_ext + u_corr * u_corr);
   r.law = std::max_element(law_votes.begin(), law_votes.end(), [](const auto& a, const auto& b) {
             return a.second < b.second;
           })->first;
@@ -203,9 +214,14 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   r.converged = all_converged;
   nlohmann::json detail{
       {"usable_replicas", values.size()},
-      {"u_contains", "u^2 = u_replicas^2 + u_extrapolation^2: u_replicas = sd of the replicas' values / sqrt(K); "
-                     "u_extrapolation = rms of the replicas' model-averaged u (Burnham & Anderson 2002 Eq. 4.9: "
-                     "fit and choice of law); no finite-size or container-size term"},
+      {"u_contains", "u^2 = u_replicas^2 + u_extrapolation^2 + u_correction^2: u_replicas = sd of the replicas' "
+                     "values / sqrt(K); u_extrapolation = rms of the replicas' model-averaged u (Burnham & Anderson "
+                     "2002 Eq. 4.9: fit and choice of law); u_correction = sd of the replicas' container corrections "
+                     "/ sqrt(K) (0 for one replica or no correction); no finite-size term"},
+      {"correction", r.correction},
+      {"container_correction", correct ? nlohmann::json(c_mean) : nlohmann::json(nullptr)},
+      {"u_correction", u_corr},
+      {"replica_corrections", corrections},
       {"strobe", "Eq. 8 bulk density once per cycle at the upward zero crossing of the reference axis"},
       {"replicas_single", values.size() == 1}};
   nlohmann::json per = nlohmann::json::array();
@@ -238,9 +254,11 @@ std::int64_t store_prediction(db::Connection& conn, TwinPrediction& p) {
 }
 
 std::string prediction_line(const db::PredictionRecord& r) {
-  return fmt::format("ρ = {:.3f} ± {:.3f} at {:g} s ({}, {} replica{}, {}, {} particles)", r.value, r.u,
+  const std::string corrected =
+      r.correction == "wall_layer" ? fmt::format(", in the real container; {:.3f} in the twin's", r.raw_value) : std::string();
+  return fmt::format("ρ = {:.3f} ± {:.3f} at {:g} s ({}, {} replica{}, {}, {} particles{})", r.value, r.u,
                      r.extrapolated_to_s, law_label(r.law), r.replicas, r.replicas == 1 ? "" : "s",
-                     r.converged ? "converged" : "not converged", r.particles);
+                     r.converged ? "converged" : "not converged", r.particles, corrected);
 }
 
 }  // namespace rigtwin::twin

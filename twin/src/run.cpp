@@ -7,9 +7,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 #include "rigtwin/db/schema.hpp"
+#include "rigtwin/model/error.hpp"
 #include "rigtwin/model/kinematics.hpp"
+#include "rigtwin/model/wall_layer.hpp"
 #include "rigtwin/sim/build.hpp"
 #include "run_record.hpp"
 
@@ -28,6 +32,45 @@ PreparedRun prepare_run(const TwinContext& ctx, const SettledBedHandle& bed, con
                                      q.series_name});
   return p;
 }
+
+namespace {
+
+/// The Eq. 8 reading of the bed after the rest mapped onto the real container (model/wall_layer.hpp):
+/// the twin's layers along its side wall, floor and free surface keep their thickness in
+/// diameters, and the real container is the twin's scaled back by 1/s (diameter and bed height).
+/// Stored: the mapped value, the correction, the core's fraction and the layer model's two terms;
+/// nothing (and a warning) when the twin's bed is too small or shallow to have a core.
+void container_correction(db::SimulationRecord& ioRun, const TwinBed& inBed, const sim::RadialProfile& inProfile,
+                          const std::optional<sim::BulkDensityResult>& inBulk) {
+  if (inProfile.fraction.empty() || !inBulk) {
+    spdlog::warn("twin run: no container correction (the bed after the rest has no core clear of its floor and "
+                 "surface layers, or no Eq. 8 reading)");
+    return;
+  }
+  std::vector<double> lo, hi;
+  for (std::size_t k = 0; k < inProfile.fraction.size(); ++k) {
+    lo.push_back(inProfile.delta_lo_m(k));
+    hi.push_back(inProfile.delta_hi_m(k));
+  }
+  try {
+    const model::WallLayerModel m =
+        model::wall_layer_model(inProfile.container_radius_m, lo, hi, inProfile.fraction, cWallLayerDiameters * inBed.d_mean_m,
+                                inBulk->mean_height_m, inBulk->packing_density);
+    const double real_radius_m = 0.5 * inBed.real_diameter_m;
+    const double real_height_m = inBulk->mean_height_m / inBed.scale;
+    const double mapped = model::mapped_eq8_density(m, real_radius_m, real_height_m);
+    ioRun.results.push_back({cContainerCorrectedResult, mapped, ""});
+    ioRun.results.push_back({cContainerCorrectionResult, mapped - inBulk->packing_density, ""});
+    ioRun.results.push_back({"packing_density_core", m.core_fraction, ""});
+    ioRun.results.push_back({"wall_layer_side_term", m.side_term, ""});
+    ioRun.results.push_back({"wall_layer_vertical_excess_m", m.vertical_excess_m, "m"});
+    ioRun.results.push_back({"wall_layer_m", m.layer_m, "m"});
+  } catch (const InputError& e) {
+    spdlog::warn("twin run: no container correction: {}", e.what());
+  }
+}
+
+}  // namespace
 
 std::optional<TwinRunOutcome> find_stored_run(db::Connection& conn, const PreparedRun& run) {
   const std::optional<std::int64_t> id = db::find_simulation_by_hash(conn, run.content_hash);
@@ -48,12 +91,20 @@ db::SimulationRecord simulate_run(const TwinContext& ctx, const SettledBedHandle
                                               {"packing_density_c", {}, {}},       {"packing_density_bulk_eq8", {}, {}},
                                               {"packing_fraction_peer", {}, {}},   {"kinetic_energy_j", {}, {}}};
   double t_origin = cNaN;
+  // The bed at the rest stage's last check, for the container correction (wall_layer.hpp).
+  sim::RadialProfile profile;
+  std::optional<sim::BulkDensityResult> rest_bulk;
+  const double d_mean = bed.bed.d_mean_m;
   const auto wall0 = std::chrono::steady_clock::now();
   sim::RunOptions ro{dir, ctx.threads, {}};
   ro.on_check = [&](const sim::Simulation& s, const sim::StageCheck& c) {
     if (std::isnan(t_origin)) t_origin = c.stage_start_s;
     const double t = s.time_s() - t_origin;
     const sim::Measurements m = sim::measure_bed(s, spec, c.mean_diameter_m);
+    if (c.stage_index + 1 == spec.stages.size()) {
+      profile = sim::measure_radial_profile(s, spec, cWallLayerDiameters * d_mean, cProfileShellDiameters * d_mean);
+      rest_bulk = m.bulk;
+    }
     for (std::size_t i = 0; i < 3; ++i) {
       const bool ok = i < m.slabs.size() && m.slab_below_surface[i];
       series[i].t_s.push_back(t);
@@ -114,6 +165,7 @@ db::SimulationRecord simulate_run(const TwinContext& ctx, const SettledBedHandle
   r.results.push_back({"settle_statistic", vib.settle_statistic, ""});
   r.results.push_back({"settle_window_cycles", spec.stages.front().settle_window_cycles, ""});
   r.results.push_back({"settle_tolerance", spec.stages.front().settle_tolerance, ""});
+  container_correction(r, bed.bed, profile, rest_bulk);
   series.push_back(std::move(strobe_bulk));
   series.push_back(std::move(strobe_bulk_u));
   for (auto& x : strobe_slab) series.push_back(std::move(x));

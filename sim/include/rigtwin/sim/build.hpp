@@ -13,6 +13,7 @@
 #include "rigtwin/sim/checkpoint.hpp"
 #include "rigtwin/sim/config.hpp"
 #include "rigtwin/sim/measure.hpp"
+#include "rigtwin/sim/radial_profile.hpp"
 #include "rigtwin/sim/particles.hpp"
 #include "rigtwin/sim/scene.hpp"
 #include "rigtwin/sim/simulation.hpp"
@@ -55,6 +56,12 @@ struct Measurements {
   double surface_z_m = 0.0;                  ///< 99th percentile of centre heights
 };
 [[nodiscard]] Measurements measure_bed(const Simulation& sim, const SceneSpec& scene, double mean_diameter_m);
+/// The bed's radial profile (radial_profile.hpp) about the side wall's present axis, in shells of
+/// `shell_width_m`, over the heights clear of the floor and free-surface layers: from the floor +
+/// `layer_m` to the 99th percentile of centre heights - `layer_m`. Empty (no shells) when the bed
+/// is too shallow for that range or holds no particle.
+[[nodiscard]] RadialProfile measure_radial_profile(const Simulation& sim, const SceneSpec& scene, double layer_m,
+                                                   double shell_width_m);
 
 /// One stroboscopic measurement of a vibrate stage (StageSpec::strobe_period_s).
 struct StrobeSample {

@@ -25,6 +25,7 @@
 #include "rigtwin/db/predictions.hpp"
 #include "rigtwin/db/simulations.hpp"
 #include "rigtwin/model/compaction_law.hpp"
+#include "rigtwin/twin/scene.hpp"
 
 namespace rigtwin::twin {
 
@@ -61,8 +62,12 @@ struct TwinPrediction {
 /// Fits and combines. `runs` in replica order, each with its series. `duration_s` > 0 (the
 /// experiment's vibration duration). Throws TwinError(duration) for a duration that is not > 0
 /// and TwinError(stop_rule) when no replica can be fitted.
+/// With ContainerCorrection::wall_layer (and every usable replica's run holding its
+/// container_correction) the value is the raw prediction plus the replicas' mean correction, u
+/// holds their standard error too, and raw_value keeps the uncorrected value.
 [[nodiscard]] TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double duration_s,
-                                     std::optional<std::int64_t> experiment_id, const std::string& code_version);
+                                     std::optional<std::int64_t> experiment_id, const std::string& code_version,
+                                     ContainerCorrection inCorrection = ContainerCorrection::wall_layer);
 
 /// Stores the prediction (one transaction) unless one with the same hash is stored; sets and
 /// returns its id.

@@ -23,6 +23,18 @@ namespace rigtwin::twin {
 /// input of the prediction (prediction.hpp). Beside it: "strobe_packing_density_bulk_eq8_u" and
 /// "strobe_packing_density_a" / "_b" / "_c".
 inline constexpr const char* cStrobeBulkSeries = "strobe_packing_density_bulk_eq8";
+/// The run's Eq. 8 reading after the rest mapped onto the real container (model/wall_layer.hpp),
+/// and that minus the raw reading.
+inline constexpr const char* cContainerCorrectedResult = "packing_density_bulk_eq8_container";
+inline constexpr const char* cContainerCorrectionResult = "container_correction";
+/// The container correction's layer: shells nearer a wall, the floor or the free surface than
+/// this many mean diameters are the layer. Next to a flat wall the solid fraction oscillates with
+/// a period of about d and decays over a few d (Mueller, Powder Technol. 72, 269, 1992, for
+/// monosized spheres; a size spread damps it sooner). A twin at the 20-radii limit holds 5 d from
+/// wall to axis, so 2 d is the thickest layer that leaves it a core; what ordering remains beyond
+/// it counts as core. The profile's shell width is a quarter diameter.
+inline constexpr double cWallLayerDiameters = 2.0;
+inline constexpr double cProfileShellDiameters = 0.25;
 
 struct TwinRunRequest {
   db::SimulationKind kind = db::SimulationKind::twin;

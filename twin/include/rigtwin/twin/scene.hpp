@@ -25,6 +25,9 @@ namespace rigtwin::twin {
 /// What drives the walls (docs/twin.md "The measured motion"): the fitted sine of each moving
 /// axis (Eq. 15), or its measured displacement, low-pass filtered and replayed (drive.hpp).
 enum class Drive { sine, series };
+/// What the prediction does about the twin's small container: nothing, or the wall-layer map
+/// onto the real container (model/wall_layer.hpp, run.cpp).
+enum class ContainerCorrection { none, wall_layer };
 
 struct TwinOptions {
   std::int64_t target_particles = 800;
@@ -51,6 +54,8 @@ struct TwinOptions {
   /// (drive.hpp): 5 keeps the 2nd to 4th harmonics (gain > 0.85) and removes the sensor noise
   /// above, which would otherwise shake the bed at the sampling rate.
   double lowpass_harmonics = 5.0;
+  /// The prediction's container correction (the runs always store theirs).
+  ContainerCorrection container_correction = ContainerCorrection::wall_layer;
   double settle_s = 0.03;          ///< settle stage limit (stops earlier when at rest)
   double rest_s = 0.01;            ///< rest after the vibration, before measuring (the peers rest)
   std::uint64_t seed = 12345;

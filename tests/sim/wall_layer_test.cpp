@@ -1,0 +1,148 @@
+// The container correction (model/wall_layer.hpp, sim/radial_profile.hpp; issue 14 "The
+// container's size"), validated on two simulated containers: beds of the same Gaussian powder
+// poured to about the same height in containers of 10 and 20 mean diameters. The layer model of
+// the narrow bed, mapped onto the wide container's radius and bed height, must predict the wide
+// bed's own Eq. 8 reading better than the narrow bed's raw reading does, and within 0.01 (the
+// wide bed's gauge scatter, ~0.003, and the narrow core's finite sample, ~0.005, both 1 sigma:
+// see docs/twin.md "The container's size" for the measured values). Also: the shells of the
+// profile add up to the solid of the whole cylinder (exact volumes), and the model reproduces
+// the bed's own reading at its own geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "rigtwin/model/error.hpp"
+#include "rigtwin/model/wall_layer.hpp"
+#include "rigtwin/sim/build.hpp"
+#include "rigtwin/sim/radial_profile.hpp"
+
+namespace rigtwin::sim {
+namespace {
+
+constexpr double cD = 300e-6;  // mean diameter (m)
+
+// N Gaussian spheres (300 +- 30 um) poured into a container of `diameters` mean diameters, settled.
+std::string layer_scene(double diameters, int count) {
+  return R"(
+[scene]
+name = "wall layer"
+[[materials]]
+name = "m"
+youngs_modulus_pa = 5e7
+density_kg_m3 = 7980
+restitution = 0.3
+friction = 0.3
+[time_step]
+fixed_s = 2e-6
+[container]
+diameter_m = )" + std::to_string(diameters * cD) + R"(
+height_m = 0.03
+[particles]
+count = )" + std::to_string(count) + R"(
+[particles.psd]
+kind = "gaussian"
+mean_m = 300e-6
+std_m = 30e-6
+[insertion]
+method = "random"
+seed = 11
+solid_fraction = 0.25
+[[stages]]
+kind = "settle"
+max_time_s = 0.1
+check_interval_s = 0.01
+[[stages]]
+kind = "rest"
+max_time_s = 0.01
+check_interval_s = 0.005
+[output]
+)";
+}
+
+struct MeasuredBed {
+  double radius_m = 0.0;
+  BulkDensityResult eq8;
+  RadialProfile profile;
+  double whole_cylinder_solid_m3 = 0.0;
+  double shell_solid_m3 = 0.0;
+};
+
+MeasuredBed settle_and_measure(double diameters, int count) {
+  const SceneSpec spec = parse_scene(layer_scene(diameters, count), "layer.toml", std::filesystem::temp_directory_path());
+  MeasuredBed b;
+  b.radius_m = 0.5 * spec.container.diameter_m;
+  RunOptions ro;
+  ro.on_check = [&](const Simulation& s, const StageCheck& c) {
+    if (c.stage_index + 1 != spec.stages.size()) return;
+    const Measurements m = measure_bed(s, spec, c.mean_diameter_m);
+    ASSERT_TRUE(m.bulk.has_value());
+    b.eq8 = *m.bulk;
+    b.profile = measure_radial_profile(s, spec, 2.0 * cD, 0.25 * cD);
+    const SphereArrays a = sphere_arrays(s.particles());
+    b.whole_cylinder_solid_m3 =
+        solid_volume_in_region(a.span(), CylinderRegion{b.radius_m, b.profile.z_lo_m, b.profile.z_hi_m, 0.0, 0.0});
+    b.shell_solid_m3 = 0.0;
+    for (std::size_t k = 0; k < b.profile.fraction.size(); ++k) {
+      const double ro_ = b.radius_m - b.profile.delta_lo_m(k), ri = b.radius_m - b.profile.delta_hi_m(k);
+      b.shell_solid_m3 += b.profile.fraction[k] * std::numbers::pi * (ro_ * ro_ - ri * ri) * (b.profile.z_hi_m - b.profile.z_lo_m);
+    }
+  };
+  (void)run_scene(spec, ro);
+  return b;
+}
+
+model::WallLayerModel layer_model(const MeasuredBed& b) {
+  std::vector<double> lo, hi;
+  for (std::size_t k = 0; k < b.profile.fraction.size(); ++k) {
+    lo.push_back(b.profile.delta_lo_m(k));
+    hi.push_back(b.profile.delta_hi_m(k));
+  }
+  return model::wall_layer_model(b.radius_m, lo, hi, b.profile.fraction, 2.0 * cD, b.eq8.mean_height_m, b.eq8.packing_density);
+}
+
+TEST(WallLayer, NarrowBedMappedOntoTheWideContainerPredictsItsEq8Reading) {
+  // ~10 d of bed in both: 700 spheres in 10 d, 2800 in 20 d.
+  const MeasuredBed narrow = settle_and_measure(10.0, 700);
+  const MeasuredBed wide = settle_and_measure(20.0, 2800);
+  ASSERT_FALSE(narrow.profile.fraction.empty());
+  ASSERT_FALSE(wide.profile.fraction.empty());
+  EXPECT_NEAR(narrow.shell_solid_m3 / narrow.whole_cylinder_solid_m3, 1.0, 1e-9) << "the shells add up to the cylinder";
+
+  const model::WallLayerModel m = layer_model(narrow);
+  EXPECT_NEAR(model::mapped_eq8_density(m, narrow.radius_m, narrow.eq8.mean_height_m), narrow.eq8.packing_density, 1e-12)
+      << "the model reproduces the bed's own reading";
+  EXPECT_LT(m.side_term, 0.0) << "the side-wall layer is looser than the core";
+
+  const double mapped = model::mapped_eq8_density(m, wide.radius_m, wide.eq8.mean_height_m);
+  const double raw_gap = std::abs(narrow.eq8.packing_density - wide.eq8.packing_density);
+  const double mapped_gap = std::abs(mapped - wide.eq8.packing_density);
+  std::printf("narrow: Eq. 8 %.4f (H %.2f d), core %.4f, side %.4f, vertical %.3f d; wide: Eq. 8 %.4f +- %.4f (H %.2f d), "
+              "core %.4f; narrow mapped onto wide %.4f\n",
+              narrow.eq8.packing_density, narrow.eq8.mean_height_m / cD, m.core_fraction, m.side_term,
+              m.vertical_excess_m / cD, wide.eq8.packing_density, wide.eq8.standard_uncertainty,
+              wide.eq8.mean_height_m / cD, layer_model(wide).core_fraction, mapped);
+  EXPECT_LT(mapped_gap, 0.01);
+  EXPECT_LT(mapped_gap, 0.5 * raw_gap) << "the mapping must do better than the raw narrow reading";
+}
+
+TEST(WallLayer, BadProfilesAndGeometriesAreRefusedNamingTheModel) {
+  const std::vector<double> lo{0.0, 1.0}, hi{1.0, 2.0}, f{0.5, 0.6};
+  EXPECT_THROW((void)model::wall_layer_model(2.0, lo, hi, f, 2.0, 1.0, 0.55), rigtwin::InputError) << "no core";
+  EXPECT_THROW((void)model::wall_layer_model(2.0, lo, {1.0, 1.5}, f, 1.0, 1.0, 0.55), rigtwin::InputError) << "shells short of the axis";
+  EXPECT_THROW((void)model::wall_layer_model(2.0, lo, hi, {0.5, NAN}, 1.0, 1.0, 0.55), rigtwin::InputError);
+  const model::WallLayerModel m = model::wall_layer_model(2.0, lo, hi, f, 1.0, 1.0, 0.55);
+  EXPECT_DOUBLE_EQ(m.core_fraction, 0.6);
+  EXPECT_THROW((void)model::mapped_eq8_density(m, 0.5, 1.0), rigtwin::InputError) << "a container inside the layer";
+  try {
+    (void)radial_profile(SphereSpan{}, 1.0, 0.0, 0.0, 1.0);
+    FAIL() << "a zero shell width must be refused";
+  } catch (const rigtwin::InputError& e) {
+    EXPECT_EQ(e.where(), "radial_profile");
+  }
+}
+
+}  // namespace
+}  // namespace rigtwin::sim

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -27,6 +28,7 @@
 #include "rigtwin/report/page_file.hpp"
 #include "rigtwin/report/query.hpp"
 #include "rigtwin/twin/batch.hpp"
+#include "rigtwin/twin/experiment.hpp"
 #include "rigtwin/twin/vibration.hpp"
 #include "twin_cli.hpp"
 #include "version.hpp"
@@ -75,9 +77,16 @@ struct DemoPlan {
   std::string uri;
 };
 
-// Steps 7-8: the twin of each experiment with a sensor run and a small sweep, all on one settled
-// bed, `jobs` DEM runs at a time (each single-threaded). Small on purpose (about 800 particles,
-// 3 cycles, softened modulus): the whole demo stays within a few minutes on two cores.
+// Step 7: the prediction of each experiment with a sensor run (twin/experiment.hpp: replicas,
+// strobe series, compaction-law fit, extrapolation to the experiment's vibration duration,
+// container correction); step 8: a small sweep, the report's lines. All small on purpose so the
+// whole demo stays within about 3 minutes on two cores: the bed at the 20-radii wall limit (806
+// particles), 2 replicas of 10 cycles each (the fewest readings a compaction fit takes, with
+// spares), no stop rule (two windows do not fit in 10 cycles), the sweep 3 cycles capped at
+// 0.15 s. The report says so: the predictions are "not converged" with 2 replicas.
+constexpr int cDemoReplicas = 2;
+constexpr double cDemoPredictionCycles = 10.0;
+
 void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
                     const std::map<std::string, std::int64_t>& ids,
                     const std::map<std::int64_t, std::int64_t>& run_of_experiment, int jobs, std::ostringstream& text,
@@ -88,28 +97,32 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
   size.max_vibration_s = 0.15;
   size.settle_window_cycles = 0.0;  // 3 cycles leave no room for the stop rule's two windows
   const twin::TwinOptions o = make_twin_options(size);
+  twin::TwinOptions po = o;
+  po.cycles = cDemoPredictionCycles;
+  po.max_vibration_s = 4.0;
+  po.replicas = cDemoReplicas;
   const auto wall0 = std::chrono::steady_clock::now();
   const twin::TwinContext ctx = make_twin_context(db_file.string(), 1);
   twin::TwinBed bed_plan;
   twin::SettledBedHandle bed;
   std::vector<twin::TwinRunOutcome> outcomes;
+  std::vector<twin::ExperimentTwin> twins;
   with_db_errors([&] {
     auto conn = open_db_for_read(db_file.string());
     const db::Powder powder = *db::find_powder(conn, demo::cPowder);
     const db::Container container = *db::find_container(conn, demo::cContainer);
     bed_plan = twin::plan_shared_bed(conn, ctx, powder, container, o);
-    std::vector<twin::TwinRunRequest> requests;
+    bed = twin::ensure_settled_bed(conn, ctx, powder, container, bed_plan, o);
     for (const auto& p : plan) {
       const std::int64_t id = ids.at(p.label);
       if (run_of_experiment.count(id) == 0) continue;
-      twin::TwinRunRequest q;
-      q.kind = db::SimulationKind::twin;
-      q.experiment_id = id;
-      q.powder_id = powder.id;
-      q.container_id = container.id;
-      q.axes = twin::measured_vibration(conn, db::get_experiment(conn, id)).twin_axes();
-      requests.push_back(q);
+      ProgressLine line(fmt::format("demo twin of experiment {}", id));
+      twin::PredictionRequest req;
+      req.jobs = jobs;
+      req.on_progress = [&](double f, double e) { line.update(f, e); };
+      twins.push_back(twin::twin_experiment(conn, ctx, id, po, req));
     }
+    std::vector<twin::TwinRunRequest> requests;
     for (const double a_mm : {0.3, 0.525}) {
       for (const double f : {15.0, 30.0}) {
         twin::TwinRunRequest q;
@@ -121,24 +134,49 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
         requests.push_back(q);
       }
     }
-    bed = twin::ensure_settled_bed(conn, ctx, powder, container, bed_plan, o);
-    ProgressLine line("demo twins");
+    ProgressLine line("demo sweep");
     twin::BatchOptions batch;
     batch.jobs = jobs;
     batch.on_progress = [&](const twin::BatchProgress& p) { line.update(p.fraction, p.elapsed_s); };
     outcomes = twin::run_batch(conn, ctx, bed, o, requests, batch);
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  int ran = 0;
-  for (const auto& o2 : outcomes) ran += o2.reused ? 0 : 1;
-  text << fmt::format("7. Twin: settled bed {} ({} particles, {}), {} runs ({} new, {} reused) in {:.0f} s\n",
-                      bed.checkpoint_path, bed_plan.particle_count, bed.reused ? "reused" : "settled now",
-                      outcomes.size(), ran, outcomes.size() - static_cast<std::size_t>(ran), wall);
+  int ran = 0, runs = 0;
+  for (const auto& t : twins) {
+    for (const auto& r : t.runs) {
+      ++runs;
+      ran += r.reused ? 0 : 1;
+    }
+  }
+  for (const auto& o2 : outcomes) {
+    ++runs;
+    ran += o2.reused ? 0 : 1;
+  }
+  text << fmt::format("7. Twin: bed {} ({} particles, {}), {} runs ({} new, {} reused) in {:.0f} s\n",
+                      bed.checkpoint_path, bed_plan.particle_count, bed.reused ? "reused" : "settled now", runs, ran,
+                      runs - ran, wall);
   for (const auto& n : bed_plan.notes) text << "   " << n << '\n';
-  text << fmt::format("   {:>5} {:>10} {:>8} {:>8} {:>7} {:>7} {:>7} {:>9} {:>7}\n", "sim", "experiment", "A (mm)",
+  text << fmt::format("   predictions: {} replicas of {:g} cycles each, no stop rule (a demonstration: `rigtwin twin run` "
+                      "defaults to 3 replicas, up to 30 cycles, settled by the stop rule)\n",
+                      cDemoReplicas, cDemoPredictionCycles);
+  out["twin"] = {{"settled_bed", bed.checkpoint_path}, {"particles", bed_plan.particle_count}, {"wall_s", wall},
+                 {"runs_new", ran}, {"replicas", cDemoReplicas}, {"prediction_cycles", cDemoPredictionCycles},
+                 {"predictions", nlohmann::json::array()}, {"runs", nlohmann::json::array()}};
+  for (const auto& t : twins) {
+    const db::PredictionRecord& p = t.prediction.record;
+    const auto after = std::find_if(t.experiment.phases.begin(), t.experiment.phases.end(),
+                                    [](const db::PhaseDensity& ph) { return ph.phase == "after"; });
+    text << fmt::format("   experiment #{}: prediction {}: {}; measured {}\n", t.experiment.id, p.id,
+                        twin::prediction_line(p),
+                        after != t.experiment.phases.end()
+                            ? fmt::format("{:.4f} ± {:.4f}", after->density.packing_density, after->density.standard_uncertainty)
+                            : std::string("n/a"));
+    nlohmann::json j = prediction_json(p, t.prediction.reused);
+    j["experiment_id"] = t.experiment.id;
+    out["twin"]["predictions"].push_back(j);
+  }
+  text << fmt::format("   {:>5} {:>10} {:>8} {:>8} {:>7} {:>7} {:>7} {:>9} {:>7}\n", "sim", "sweep", "A (mm)",
                       "f (Hz)", "A", "B", "C", "bulk Eq.8", "wall s");
-  out["twin"] = {{"settled_bed", bed.checkpoint_path}, {"particles", bed_plan.particle_count},
-                 {"wall_s", wall}, {"runs_new", ran}, {"runs", nlohmann::json::array()}};
   for (const auto& oc : outcomes) {
     const auto& r = oc.record;
     auto v = [&](const char* k) {
@@ -147,8 +185,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
     };
     const auto& m = r.motion.back();
     text << fmt::format("   {:>5} {:>10} {:>8.3f} {:>8.2f} {:>7} {:>7} {:>7} {:>9} {:>7.1f}\n", oc.simulation_id,
-                        r.experiment_id ? fmt::format("#{}", *r.experiment_id) : std::string("sweep"),
-                        m.amplitude_m * 1e3, m.frequency_hz, v("packing_density_a"), v("packing_density_b"),
+                        "sweep", m.amplitude_m * 1e3, m.frequency_hz, v("packing_density_a"), v("packing_density_b"),
                         v("packing_density_c"), v("packing_density_bulk_eq8"), r.wall_s);
     auto j = simulation_json(r, oc.reused);
     j.erase("physics");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "rigtwin/model/error.hpp"
@@ -17,8 +18,9 @@ double ring_share(double a, double b, double radius) {
 
 }  // namespace
 
-WallLayerModel wall_layer_model(double radius_m, const std::vector<double>& shell_lo_m, const std::vector<double>& shell_hi_m,
-                                const std::vector<double>& fraction, double layer_m, double bed_height_m, double eq8_density) {
+WallLayerModel wall_layer_model(const WallLayerInput& in) {
+  const double radius_m = in.radius_m, layer_m = in.layer_m, bed_height_m = in.bed_height_m, eq8_density = in.eq8_density;
+  const std::vector<double>&shell_lo_m = in.shell_lo_m, &shell_hi_m = in.shell_hi_m, &fraction = in.fraction;
   const auto bad = [](const std::string& what) { return InputError("wall_layer", what); };
   if (!(std::isfinite(radius_m) && radius_m > 0.0)) throw bad("container radius must be > 0, got " + std::to_string(radius_m));
   if (!(std::isfinite(layer_m) && layer_m > 0.0 && layer_m < radius_m)) {
@@ -27,6 +29,9 @@ WallLayerModel wall_layer_model(double radius_m, const std::vector<double>& shel
   }
   if (!(std::isfinite(bed_height_m) && bed_height_m > 0.0) || !std::isfinite(eq8_density)) {
     throw bad("the bed's Eq. 8 height must be > 0 and its reading finite");
+  }
+  if (!(std::isfinite(in.column_solid_m3) && in.column_solid_m3 >= 0.0)) {
+    throw bad("the column's solid volume must be finite and >= 0, got " + std::to_string(in.column_solid_m3));
   }
   const std::size_t n = fraction.size();
   if (n == 0 || shell_lo_m.size() != n || shell_hi_m.size() != n) throw bad("the profile needs one edge pair per shell");
@@ -60,7 +65,11 @@ WallLayerModel wall_layer_model(double radius_m, const std::vector<double>& shel
     m.excess.push_back(fraction[k] - m.core_fraction);
   }
   m.side_term = side_wall_term(m, radius_m);
-  m.vertical_excess_m = bed_height_m * (eq8_density - m.core_fraction - m.side_term);
+  const double rc = radius_m - layer_m;
+  m.vertical_excess_m = in.column_solid_m3 / (std::numbers::pi * rc * rc) - m.core_fraction * bed_height_m;
+  // The rest of the bed's own reading, per unit rim length: phi - core - S - V/H = 2 K / (R H).
+  m.corner_excess_m2 =
+      0.5 * radius_m * bed_height_m * (eq8_density - m.core_fraction - m.side_term - m.vertical_excess_m / bed_height_m);
   return m;
 }
 
@@ -78,7 +87,8 @@ double mapped_eq8_density(const WallLayerModel& m, double radius_m, double bed_h
   if (!(std::isfinite(bed_height_m) && bed_height_m > 0.0)) {
     throw InputError("wall_layer", "the bed height must be > 0, got " + std::to_string(bed_height_m));
   }
-  return m.core_fraction + side_wall_term(m, radius_m) + m.vertical_excess_m / bed_height_m;
+  return m.core_fraction + side_wall_term(m, radius_m) + m.vertical_excess_m / bed_height_m +
+         2.0 * m.corner_excess_m2 / (radius_m * bed_height_m);
 }
 
 }  // namespace rigtwin::model

@@ -39,4 +39,19 @@ RadialProfile radial_profile(const SphereSpan& spheres, double container_radius_
   return p;
 }
 
+model::WallLayerInput wall_layer_input(const RadialProfile& p, double layer_m, const BulkDensityResult& eq8) {
+  model::WallLayerInput in;
+  in.radius_m = p.container_radius_m;
+  for (std::size_t k = 0; k < p.fraction.size(); ++k) {
+    in.shell_lo_m.push_back(p.delta_lo_m(k));
+    in.shell_hi_m.push_back(p.delta_hi_m(k));
+  }
+  in.fraction = p.fraction;
+  in.layer_m = layer_m;
+  in.column_solid_m3 = p.column_solid_m3;
+  in.bed_height_m = eq8.mean_height_m;
+  in.eq8_density = eq8.packing_density;
+  return in;
+}
+
 }  // namespace rigtwin::sim

@@ -156,8 +156,13 @@ RadialProfile measure_radial_profile(const Simulation& sim, const SceneSpec& s, 
   const auto k = std::min(zs.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(zs.size())));
   std::nth_element(zs.begin(), zs.begin() + static_cast<std::ptrdiff_t>(k), zs.end());
   const double z_lo = floor + layer_m, z_hi = zs[k] - layer_m;
-  if (!(z_hi > z_lo)) return RadialProfile{rc, shell_width_m, z_lo, z_hi, {}};
-  return radial_profile(a.span(), rc, shell_width_m, z_lo, z_hi, side.x, side.y);
+  if (!(z_hi > z_lo) || !(rc > layer_m)) return RadialProfile{rc, shell_width_m, z_lo, z_hi, {}};
+  RadialProfile p = radial_profile(a.span(), rc, shell_width_m, z_lo, z_hi, side.x, side.y);
+  p.column_radius_m = rc - layer_m;
+  double top = floor;
+  for (std::size_t i = 0; i < a.r.size(); ++i) top = std::max(top, a.z[i] + a.r[i]);
+  p.column_solid_m3 = solid_volume_in_region(a.span(), CylinderRegion{p.column_radius_m, floor, top, side.x, side.y});
+  return p;
 }
 
 RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {

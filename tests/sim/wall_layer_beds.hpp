@@ -88,12 +88,7 @@ inline MeasuredBed settle_and_measure(double diameters, int count) {
 }
 
 inline model::WallLayerModel layer_model(const MeasuredBed& b) {
-  std::vector<double> lo, hi;
-  for (std::size_t k = 0; k < b.profile.fraction.size(); ++k) {
-    lo.push_back(b.profile.delta_lo_m(k));
-    hi.push_back(b.profile.delta_hi_m(k));
-  }
-  return model::wall_layer_model(b.radius_m, lo, hi, b.profile.fraction, 2.0 * cD, b.eq8.mean_height_m, b.eq8.packing_density);
+  return model::wall_layer_model(wall_layer_input(b.profile, 2.0 * cD, b.eq8));
 }
 
 }  // namespace rigtwin::sim::test

@@ -54,12 +54,21 @@ TEST(WallLayer, NarrowBedMappedOntoTheWideContainerPredictsItsEq8Reading) {
 }
 
 TEST(WallLayer, BadProfilesAndGeometriesAreRefusedNamingTheModel) {
-  const std::vector<double> lo{0.0, 1.0}, hi{1.0, 2.0}, f{0.5, 0.6};
-  EXPECT_THROW((void)model::wall_layer_model(2.0, lo, hi, f, 2.0, 1.0, 0.55), rigtwin::InputError) << "no core";
-  EXPECT_THROW((void)model::wall_layer_model(2.0, lo, {1.0, 1.5}, f, 1.0, 1.0, 0.55), rigtwin::InputError) << "shells short of the axis";
-  EXPECT_THROW((void)model::wall_layer_model(2.0, lo, hi, {0.5, NAN}, 1.0, 1.0, 0.55), rigtwin::InputError);
-  const model::WallLayerModel m = model::wall_layer_model(2.0, lo, hi, f, 1.0, 1.0, 0.55);
+  const model::WallLayerInput good{2.0, {0.0, 1.0}, {1.0, 2.0}, {0.5, 0.6}, 1.0, 1.7, 1.0, 0.55};
+  auto with = [&](auto change) {
+    model::WallLayerInput in = good;
+    change(in);
+    return in;
+  };
+  EXPECT_THROW((void)model::wall_layer_model(with([](auto& in) { in.layer_m = 2.0; })), rigtwin::InputError) << "no core";
+  EXPECT_THROW((void)model::wall_layer_model(with([](auto& in) { in.shell_hi_m = {1.0, 1.5}; })), rigtwin::InputError)
+      << "shells short of the axis";
+  EXPECT_THROW((void)model::wall_layer_model(with([](auto& in) { in.fraction = {0.5, NAN}; })), rigtwin::InputError);
+  EXPECT_THROW((void)model::wall_layer_model(with([](auto& in) { in.column_solid_m3 = -1.0; })), rigtwin::InputError);
+  const model::WallLayerModel m = model::wall_layer_model(good);
   EXPECT_DOUBLE_EQ(m.core_fraction, 0.6);
+  // The model reproduces the bed's own reading at its own geometry, whatever the split.
+  EXPECT_NEAR(model::mapped_eq8_density(m, 2.0, 1.0), 0.55, 1e-15);
   EXPECT_THROW((void)model::mapped_eq8_density(m, 0.5, 1.0), rigtwin::InputError) << "a container inside the layer";
   try {
     (void)radial_profile(SphereSpan{}, 1.0, 0.0, 0.0, 1.0);

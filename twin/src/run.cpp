@@ -47,15 +47,9 @@ void container_correction(db::SimulationRecord& ioRun, const TwinBed& inBed, con
                  "surface layers, or no Eq. 8 reading)");
     return;
   }
-  std::vector<double> lo, hi;
-  for (std::size_t k = 0; k < inProfile.fraction.size(); ++k) {
-    lo.push_back(inProfile.delta_lo_m(k));
-    hi.push_back(inProfile.delta_hi_m(k));
-  }
   try {
     const model::WallLayerModel m =
-        model::wall_layer_model(inProfile.container_radius_m, lo, hi, inProfile.fraction, cWallLayerDiameters * inBed.d_mean_m,
-                                inBulk->mean_height_m, inBulk->packing_density);
+        model::wall_layer_model(sim::wall_layer_input(inProfile, cWallLayerDiameters * inBed.d_mean_m, *inBulk));
     const double real_radius_m = 0.5 * inBed.real_diameter_m;
     const double real_height_m = inBulk->mean_height_m / inBed.scale;
     const double mapped = model::mapped_eq8_density(m, real_radius_m, real_height_m);
@@ -64,6 +58,7 @@ void container_correction(db::SimulationRecord& ioRun, const TwinBed& inBed, con
     ioRun.results.push_back({"packing_density_core", m.core_fraction, ""});
     ioRun.results.push_back({"wall_layer_side_term", m.side_term, ""});
     ioRun.results.push_back({"wall_layer_vertical_excess_m", m.vertical_excess_m, "m"});
+    ioRun.results.push_back({"wall_layer_corner_excess_m2", m.corner_excess_m2, "m2"});
     ioRun.results.push_back({"wall_layer_m", m.layer_m, "m"});
   } catch (const InputError& e) {
     spdlog::warn("twin run: no container correction: {}", e.what());

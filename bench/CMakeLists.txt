@@ -24,3 +24,17 @@ endif()
 add_executable(paper_table1 paper_table1.cpp)
 target_link_libraries(paper_table1 PRIVATE nlohmann_json::nlohmann_json)
 rigtwin_target_defaults(paper_table1)
+
+# The paper's grid (Fig. 7-9) and Table 1's linear spring run with the twin (issue 14): a Python
+# (stdlib) script over the rigtwin binary, printing one JSON document (docs/paper_grid.json).
+# The smoke test (~5 s, label bench) runs a 2-point grid and one k_n on a 160-particle bed.
+if(RIGTWIN_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME paper_grid_smoke
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/paper_grid.py
+                     -DEXE=$<TARGET_FILE:rigtwin> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/paper_grid_smoke
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/paper_grid_smoke.cmake)
+    set_tests_properties(paper_grid_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
+  endif()
+endif()

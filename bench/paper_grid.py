@@ -68,13 +68,16 @@ class Runner:
         self.nice = nice
         self.commands = []
 
-    def run(self, args, cwd, record=True):
+    def run(self, args, cwd, record=True, allow_fail=False):
         cmd = ([] if self.nice is None else ["nice", "-n", str(self.nice)]) + [self.rigtwin] + args
         t0 = time.monotonic()
         p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
         wall = time.monotonic() - t0
         if record:
             self.commands.append({"cwd": cwd, "command": " ".join(cmd), "wall_s": round(wall, 2), "rc": p.returncode})
+        if p.returncode != 0 and allow_fail:
+            lines = [l for l in p.stderr.splitlines() if "failed" in l or "error" in l]
+            return {"failed": (lines[0] if lines else p.stderr.strip()[-300:]), "rc": p.returncode}
         if p.returncode != 0:
             sys.stderr.write(p.stderr[-4000:])
             raise SystemExit(f"paper_grid: command failed (rc {p.returncode}): {' '.join(cmd)}")
@@ -190,14 +193,17 @@ def answers(pts, amps, z_sig):
             d = p["packing_density_bulk_eq8"] - q["packing_density_bulk_eq8"]
             return d / du if du > 0 else (math.inf if d > 0 else -math.inf if d < 0 else 0.0)
 
-        z_rise, z_fall = z(top, lo), z(top, hi)
+        # Significant when some point below f_max and some point above it lie > z_sig combined u
+        # under the maximum (the lowest or highest f alone may carry a large strobe scatter).
+        z_rise = max((z(top, p) for p in c[:i]), default=0.0)
+        z_fall = max((z(top, p) for p in c[i + 1:]), default=0.0)
         per_a.append({
             "amplitude_mm": am, "frequency_of_max_hz": top["frequency_hz"],
             "packing_density_max": top["packing_density_bulk_eq8"], "packing_density_max_u": u_of(top),
             "rise_from_lowest_f": top["packing_density_bulk_eq8"] - lo["packing_density_bulk_eq8"],
-            "rise_z": num(z_rise),
+            "rise_z": num(z_rise), "rise_z_note": "largest z of (max - point) over the points below f_max",
             "fall_to_highest_f": top["packing_density_bulk_eq8"] - hi["packing_density_bulk_eq8"],
-            "fall_z": num(z_fall),
+            "fall_z": num(z_fall), "fall_z_note": "largest z of (max - point) over the points above f_max",
             "rises_then_falls": bool(0 < i < len(c) - 1 and z_rise > z_sig and z_fall > z_sig),
             "span": max(p["packing_density_bulk_eq8"] for p in c) - min(p["packing_density_bulk_eq8"] for p in c),
         })
@@ -322,7 +328,13 @@ def run_kn(a, runner, lab, db):
                 "--amplitudes-mm", "1e-05", "--frequencies-hz", "1000", "--axes", "z", "--jobs", "1",
                 "--particles", str(a.particles), "--cycles", "1", "--settle-window-cycles", "0",
                 "--dt-s", repr(dt), "--seed", str(a.seed), "--name", f"kn {k:g}"] + fill_flags(a.kn_fill_height_mm, a.initial_density) + ["--json"]
-        doc = json.loads(runner.run(args, lab))
+        res = runner.run(args, lab, allow_fail=True)
+        if isinstance(res, dict):  # the run refused or failed: say so, keep going
+            rows.append({"k_n_n_m": k, "dt_s": dt, "contact_time_smallest_pair_s": t_c_min,
+                         "contact_time_mean_pair_s": t_c_mean, "steps_per_contact_smallest_pair": t_c_min / dt,
+                         "k_n_d_over_m_g": k * d_mean / (m_mean * G), "failed": res["failed"], "base_scene": base})
+            continue
+        doc = json.loads(res)
         s = settle_result(runner, db, lab, doc["settled_bed"])
         r = s["results"]
         por = {}
@@ -388,7 +400,10 @@ def check(path):
             bad.append("grid.points empty")
         for r in d["grid"]["answers"]["per_amplitude"]:
             need(r, "frequency_of_max_hz", "grid.answers.per_amplitude")
-        for i, r in enumerate(d["linear_spring"]["rows"]):
+        ok_rows = [r for r in d["linear_spring"]["rows"] if "failed" not in r]
+        if not ok_rows:
+            bad.append("linear_spring: no k_n row ran")
+        for i, r in enumerate(ok_rows):
             for k in ("k_n_n_m", "dt_s", "contact_time_smallest_pair_s", "porosity_bulk_eq8", "steps_per_contact_smallest_pair"):
                 need(r, k, f"linear_spring.rows[{i}]")
             if finite(r.get("steps_per_contact_smallest_pair")) and r["steps_per_contact_smallest_pair"] < 19.9:
@@ -435,6 +450,10 @@ def tables(path):
           "overlap at A / d | max overlap / r | Z |")
     print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in ls["rows"]:
+        if "failed" in r:
+            print(f"| {r['k_n_n_m']:g} | {r['k_n_d_over_m_g']:.3g} | {r['dt_s']:.3g} | "
+                  f"{r['contact_time_smallest_pair_s']:.3g} | failed: {r['failed']} ||||||")
+            continue
         print(f"| {r['k_n_n_m']:g} | {r['k_n_d_over_m_g']:.3g} | {r['dt_s']:.3g} | {r['contact_time_smallest_pair_s']:.3g} | "
               f"{fmt(r['porosity_a'], '.3f')} | {fmt(r['porosity_b'], '.3f')} | {fmt(r['porosity_c'], '.3f')} | "
               f"{fmt(r['porosity_bulk_eq8'], '.3f')} | {fmt(r['overlap_under_weight_at_a_over_diameter'], '.2e')} | "
@@ -464,7 +483,7 @@ def main():
                     "beds (the lab's: 0.452)")
     ap.add_argument("--strobe-window", type=int, default=3, help="last strobe readings for the scatter")
     ap.add_argument("--z-significant", type=float, default=2.0)
-    ap.add_argument("--kn-n-m", default="0.01,0.1,1")
+    ap.add_argument("--kn-n-m", default="0.01,0.03,0.1,0.3,1")
     ap.add_argument("--kn-steps-per-contact", type=float, default=20.0)
     ap.add_argument("--nice", type=int, default=15)
     ap.add_argument("--skip-grid", action="store_true")

@@ -166,6 +166,7 @@ def run_grid(a, runner, lab, db):
         })
     settle = settle_result(runner, db, lab, doc["settled_bed"])
     return {"amplitudes_mm": amps, "frequencies_hz": freqs, "settled_bed": settle, "points": pts,
+            "points_wall_s_sum": sum(p["wall_s"] or 0.0 for p in pts), "points_steps_sum": sum(p["steps"] or 0 for p in pts),
             "answers": answers(pts, amps, a.z_significant)}
 
 
@@ -248,6 +249,7 @@ def settle_result(runner, db, cwd, checkpoint):
     for s in runs:
         if folder.endswith(s["output_dir"]) or s["output_dir"].endswith(folder):
             return {"simulation_id": s.get("simulation_id"), "particles": s["particles"], "dt_s": s["dt_s"],
+                    "wall_s": s.get("wall_s"),
                     "results": {k: num(v) for k, v in s["results"].items()},
                     "stop_reason": s.get("physics", {}).get("stages", [{}])[-1].get("stop_reason"),
                     "normal_model": next((t["model"] for t in s.get("physics", {}).get("terms", [])
@@ -362,7 +364,8 @@ def run_kn(a, runner, lab, db):
                      "kinetic_energy_j": r.get("kinetic_energy_j"), "bed_height_m": h,
                      "particles": s["particles"], "steps": r.get("steps"), "settle_stop_reason": s["stop_reason"],
                      "normal_model": s["normal_model"], "adhesion": s["adhesion"],
-                     "settle_simulation_id": s["simulation_id"], "base_scene": base})
+                     "settle_simulation_id": s["simulation_id"], "settle_wall_s": s["wall_s"],
+                     "vibrate_point_wall_s": doc["points"][0].get("wall_s"), "base_scene": base})
     paper_kd = {"300um": [k * 300e-6 / (7980 * math.pi / 6 * 300e-6 ** 3 * G) for k in PAPER_KN_N_M],
                 "30um": [k * 30e-6 / (7980 * math.pi / 6 * 30e-6 ** 3 * G) for k in PAPER_KN_N_M]}
     return {"rows": rows, "paper_table1": {"k_n_n_m": PAPER_KN_N_M, "porosity": PAPER_TABLE1,
@@ -525,6 +528,9 @@ def main():
     out["linear_spring"] = run_kn(a, runner, lab, db)
     out["commands"] = runner.commands
     out["total_wall_s"] = round(time.monotonic() - t0, 1)
+    out["total_wall_note"] = ("this invocation's wall time; runs already stored are reused (content hash), so the "
+                              "compute is in grid.points[].wall_s, grid.settled_bed.wall_s and the k_n rows' "
+                              "settle_wall_s / vibrate_point_wall_s, each measured when the run was made")
     print(json.dumps(out, indent=1, allow_nan=False))
     return 0
 

@@ -189,6 +189,13 @@ TEST(TwinScalingRule, SurfaceEnergyScalesWithModulusToTheTwoFifths) {
   EXPECT_NEAR(t_r, o.dt_s / 0.25, 1e-12 * o.dt_s / 0.25);
   const double expected_base = 0.05 * std::pow(bb.youngs_modulus_pa / 70e9, 0.4);
   EXPECT_NEAR(bb.surface_energy_j_m2, expected_base, 1e-12 * expected_base);
+  // A base scene with its own fixed step: the runs take that step, and the modulus is softened
+  // for it, not for --dt-s (a finer step would otherwise run a needlessly soft bed).
+  o.base->time_step.fixed_s = 0.5e-6;
+  const TwinBed bs = plan_twin_bed(lab_powder(), lab_container(), cLabFill_m, cPhi, o);
+  EXPECT_DOUBLE_EQ(twin_time_step_s(o), 0.5e-6);
+  const double t_rs = sim::rayleigh_time(0.5 * cLabDiameter_m, 7980.0, bs.youngs_modulus_pa, 0.22);
+  EXPECT_NEAR(t_rs, 0.5e-6 / 0.25, 1e-12 * 0.5e-6 / 0.25);
 }
 
 // (f) Refusals name what does not fit (docs/twin.md "Refused with a message naming ...").

@@ -96,6 +96,10 @@ model::SizeDistribution stored_distribution(db::Powder p) {
 
 }  // namespace
 
+double twin_time_step_s(const TwinOptions& o) noexcept {
+  return o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s;
+}
+
 TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_height_m, double packing_before,
                       const TwinOptions& o) {
   TwinBed b;
@@ -163,7 +167,8 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
   const sim::MaterialProps m = material_for(p, o);
   b.youngs_modulus_real_pa = m.youngs_modulus_pa;
   // The modulus whose Rayleigh time of the smallest particle is dt / 0.25.
-  const double y_fit = sim::youngs_modulus_for_rayleigh_time(o.dt_s / cRayleighFraction, 0.5 * b.d_min_m,
+  const double dt_s = twin_time_step_s(o);
+  const double y_fit = sim::youngs_modulus_for_rayleigh_time(dt_s / cRayleighFraction, 0.5 * b.d_min_m,
                                                              p.particle_density_kg_m3, m.poisson_ratio);
   b.youngs_modulus_pa = std::min(m.youngs_modulus_pa, y_fit);
   // Surface energy scaled with the modulus so the JKR pull-off stays comparable:
@@ -172,7 +177,7 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
   if (b.youngs_modulus_pa < m.youngs_modulus_pa) {
     b.notes.push_back(fmt::format("Young's modulus softened {:.3g} -> {:.3g} Pa so dt = {:g} s is 0.25 Rayleigh "
                                   "times of the smallest particle ({:.1f} um); surface energy {:.3g} -> {:.3g} J/m2",
-                                  m.youngs_modulus_pa, b.youngs_modulus_pa, o.dt_s, b.d_min_m * 1e6,
+                                  m.youngs_modulus_pa, b.youngs_modulus_pa, dt_s, b.d_min_m * 1e6,
                                   m.surface_energy_j_m2, b.surface_energy_j_m2));
   }
   b.material = m;

@@ -37,7 +37,7 @@ sim::SceneSpec common_scene(const TwinBed& b, const TwinOptions& o, const std::s
   } else {
     s.contact.adhesion = sim::AdhesionModel::automatic;  // adhesion where the Bond number calls for it
   }
-  s.time_step.fixed_s = stored_value(o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s);
+  s.time_step.fixed_s = stored_value(twin_time_step_s(o));
   s.container.diameter_m = stored_value(b.diameter_m);
   s.container.height_m = stored_value(b.height_m);
   s.measure.slab_heights_m = stored_values(b.slab_heights_m);

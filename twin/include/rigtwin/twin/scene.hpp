@@ -125,6 +125,10 @@ struct MeasuredTrace {
 /// powder and how to give it a PSD when it has none (a measured kind without a table).
 [[nodiscard]] model::SizeDistribution powder_distribution(const db::Powder& powder);
 
+/// The time step the twin's runs take: the base scene's fixed step where it gives one, else
+/// TwinOptions::dt_s. The modulus is softened for this step (plan_twin_bed), so the two agree.
+[[nodiscard]] double twin_time_step_s(const TwinOptions& o) noexcept;
+
 /// Plans the scaled bed. Throws InputError naming what does not fit (a container narrower than
 /// 20 particle radii, a bed that needs more than max_particles, an unknown material).
 [[nodiscard]] TwinBed plan_twin_bed(const db::Powder& powder, const db::Container& container,

@@ -24,3 +24,18 @@ endif()
 add_executable(paper_table1 paper_table1.cpp)
 target_link_libraries(paper_table1 PRIVATE nlohmann_json::nlohmann_json)
 rigtwin_target_defaults(paper_table1)
+
+# Finite size and the twin's run time against its error (issue 14): bench/twin_size_study.py runs
+# `rigtwin twin run` at several sizes / steps / caps and prints one JSON document
+# (docs/twin_size.json). The smoke check (~50 s on an idle 2-core machine) is in the default suite.
+if(RIGTWIN_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME twin_size_study_smoke
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
+                     -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/twin_size_study.py -DEXE=$<TARGET_FILE:rigtwin>
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/twin_size_smoke
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/twin_size_smoke.cmake)
+    set_tests_properties(twin_size_study_smoke PROPERTIES LABELS "bench" TIMEOUT 240)
+  endif()
+endif()

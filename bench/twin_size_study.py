@@ -1,0 +1,409 @@
+#!/usr/bin/env python3
+"""Finite-size study of the twin's prediction, and its run time against its error (issue 14).
+
+  twin_size_study.py [--rigtwin build/rigtwin] [--experiment 5] [--sizes 800,1600,3200]
+                     [--replicas 3] [--jobs 2] [--front] [--budget-s 2700] > docs/twin_size.json
+
+Each configuration (particles N, dt, cycles cap, settle window) runs in a fresh lab database made
+by `rigtwin demo --no-twin` (embedded demo: iron 30 +- 6 um Gaussian powder; experiments 3, 5 and
+11 have sensor runs), so every run pays its own settle and nothing is reused from another. It runs
+
+  rigtwin twin run --db F --experiment E --particles N --replicas K --jobs J --dt-s DT
+                   --cycles C --settle-window-cycles W --json
+
+and keeps the `prediction` object, the wall time and the CPU time of the process and its threads
+(os.wait4: user + system). The twin's container never drops below 20 mean particle radii, so a
+request below the floor (~806 particles for the demo's 30 mm container) is raised to it: the fit
+uses the particle count the twin reports, not the one requested.
+
+Size law. rho(N) = rho_inf + c N^(-1/3), weighted least squares with weights 1/u^2: the looser
+layers at the container's wall and at the free surface hold a share of the bed that scales as
+surface / volume ~ N^(-1/3) for a bed scaled at a fixed aspect ratio. u of rho_inf and c from the
+covariance (X^T W X)^-1, scaled by sqrt(chi2/dof) when that exceeds 1 (Birge ratio). The size
+error at each N is e(N) = rho(N) - rho_inf (u: both u in quadrature; their positive correlation is
+ignored, so u errs large) and the fitted one c N^(-1/3) (u: u_c N^(-1/3)).
+
+Front (--front). At the default size it also runs other steps, caps and windows; each point's
+error is |rho - rho_ref| against the run of most CPU seconds (the largest / longest run made),
+u = both u in quadrature. A point is on the Pareto front when no other point has both fewer CPU
+seconds and a smaller error. An error below 2 u is not resolved: the front then has no more
+resolution than the replicas' scatter.
+
+--budget-s: before each configuration the script predicts its wall time from the first one
+(scaled by N and 1/dt) and skips it, saying so in the JSON, when it would end past the budget.
+--partial FILE rewrites FILE with the document so far after each configuration.
+"""
+import argparse
+import json
+import math
+import os
+import platform
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+DEFAULT = {"dt_s": 2e-6, "cycles": 30.0, "settle_window_cycles": 6.0}
+
+
+def machine():
+    model, cores = "unknown", os.cpu_count()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        load = os.getloadavg()
+    except OSError:
+        load = None
+    return {"cpu_model": model, "cpu_cores": cores, "kernel": platform.release(),
+            "load_average_1_5_15_min": list(load) if load else None}
+
+
+def git_commit(repo):
+    try:
+        out = subprocess.run(["git", "-C", repo, "rev-parse", "HEAD"], capture_output=True, text=True, check=True)
+        dirty = subprocess.run(["git", "-C", repo, "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        return out.stdout.strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return None
+
+
+def timed(cmd, stdout_path, stderr_path):
+    """Run cmd; (exit status, wall s, CPU s of the process and its threads)."""
+    t0 = time.monotonic()
+    with open(stdout_path, "wb") as out, open(stderr_path, "wb") as err:
+        p = subprocess.Popen(cmd, stdout=out, stderr=err)
+        _, status, ru = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+    return p.returncode, time.monotonic() - t0, ru.ru_utime + ru.ru_stime
+
+
+def run_config(args, cfg, workdir):
+    tag = f"n{cfg['particles']}_dt{cfg['dt_s']:g}_c{cfg['cycles']:g}_w{cfg['settle_window_cycles']:g}"
+    d = os.path.join(workdir, tag)
+    shutil.rmtree(d, ignore_errors=True)
+    rc = subprocess.run([args.rigtwin, "demo", "--no-twin", "--dir", d],
+                        capture_output=True, text=True)
+    if rc.returncode != 0:
+        raise SystemExit(f"rigtwin demo --no-twin failed: {rc.stderr.strip()}")
+    db = os.path.join(d, "rigtwin-demo.db")
+    cmd = [args.rigtwin, "twin", "run", "--db", db, "--experiment", str(args.experiment),
+           "--particles", str(cfg["particles"]), "--replicas", str(args.replicas), "--jobs", str(args.jobs),
+           "--dt-s", repr(cfg["dt_s"]), "--cycles", f"{cfg['cycles']:g}",
+           "--settle-window-cycles", f"{cfg['settle_window_cycles']:g}", "--json"]
+    if args.max_vibration_s is not None:
+        cmd += ["--max-vibration-s", f"{args.max_vibration_s:g}"]
+    code, wall, cpu = timed(cmd, os.path.join(d, "twin.json"), os.path.join(d, "twin.log"))
+    point = dict(cfg)
+    point.update({"particles_requested": cfg["particles"], "command": shlex.join(cmd), "exit_status": code,
+                  "wall_s": wall, "cpu_s": cpu})
+    del point["particles"]
+    if code != 0:
+        with open(os.path.join(d, "twin.log")) as f:
+            point["error"] = f.read()[-2000:]
+        return point
+    with open(os.path.join(d, "twin.json")) as f:
+        doc = json.load(f)
+    pr = doc["prediction"]
+    point.update({k: pr.get(k) for k in ("packing_density_bulk_eq8", "packing_density_bulk_eq8_u", "u_replicas",
+                                         "u_extrapolation", "law", "converged", "particles", "replicas",
+                                         "extrapolated_to_s", "replica_values", "replica_u")})
+    point["code_version"] = pr.get("code_version")
+    cycles, steps, final = [], [], []
+    for r in doc.get("replica_runs", []):
+        res = r.get("results", {})
+        cycles.append(res.get("vibrated_cycles"))
+        steps.append(res.get("steps"))
+        final.append(res.get("packing_density_bulk_eq8"))
+    point["replica_vibrated_cycles"] = cycles
+    point["replica_steps"] = steps
+    # The bed as measured at the end of each replica's vibration (not extrapolated): a size trend
+    # free of the extrapolation's law choice.
+    point["replica_final_packing_density_bulk_eq8"] = final
+    vals = [v for v in final if v is not None]
+    if vals:
+        m = sum(vals) / len(vals)
+        sd = math.sqrt(sum((v - m) ** 2 for v in vals) / (len(vals) - 1)) if len(vals) > 1 else None
+        point["final_packing_density_bulk_eq8"] = m
+        point["final_packing_density_bulk_eq8_u"] = sd / math.sqrt(len(vals)) if sd is not None else None
+    if not args.keep:
+        shutil.rmtree(d, ignore_errors=True)
+    return point
+
+
+def wls_line(xs, ys, us):
+    """y = a + c x by weighted least squares (w = 1/u^2): a, c, cov, chi2, dof."""
+    w = [1.0 / (u * u) for u in us]
+    s, sx, sxx = sum(w), sum(wi * x for wi, x in zip(w, xs)), sum(wi * x * x for wi, x in zip(w, xs))
+    sy, sxy = sum(wi * y for wi, y in zip(w, ys)), sum(wi * x * y for wi, x, y in zip(w, xs, ys))
+    det = s * sxx - sx * sx
+    a = (sxx * sy - sx * sxy) / det
+    c = (s * sxy - sx * sy) / det
+    cov = [[sxx / det, -sx / det], [-sx / det, s / det]]
+    chi2 = sum(wi * (y - a - c * x) ** 2 for wi, x, y in zip(w, xs, ys))
+    return a, c, cov, chi2, len(xs) - 2
+
+
+def size_fit(points, key="packing_density_bulk_eq8"):
+    ok = [p for p in points if p.get(key) is not None and p.get(key + "_u")]
+    ns = sorted({p["particles"] for p in ok})
+    out = {"law": "rho(N) = rho_inf + c * N^(-1/3)",
+           "why_n_to_minus_one_third": "the looser layers at the container wall and at the free surface hold a share "
+                                       "of the bed ~ surface / volume ~ N^(-1/3) for a bed scaled at a fixed aspect ratio",
+           "value": key, "weights": f"1 / {key}_u^2", "distinct_sizes": len(ns)}
+    if len(ns) < 2:
+        out["skipped"] = "fewer than two distinct particle counts ran"
+        return out
+    xs = [p["particles"] ** (-1.0 / 3.0) for p in ok]
+    ys = [p[key] for p in ok]
+    us = [p[key + "_u"] for p in ok]
+    a, c, cov, chi2, dof = wls_line(xs, ys, us)
+    birge = math.sqrt(chi2 / dof) if dof > 0 else None
+    scale = max(1.0, birge) if birge is not None else 1.0
+    ua, uc = math.sqrt(cov[0][0]) * scale, math.sqrt(cov[1][1]) * scale
+    out.update({"rho_inf": a, "rho_inf_u": ua, "c": c, "c_u": uc,
+                "corr_rho_inf_c": cov[0][1] / math.sqrt(cov[0][0] * cov[1][1]),
+                "chi2": chi2, "dof": dof, "birge_ratio": birge,
+                "u_scaled_by_birge_ratio": scale > 1.0})
+    out["size_error"] = [{
+        "particles": p["particles"], key: p[key], key + "_u": p[key + "_u"],
+        "size_error": p[key] - a,
+        "size_error_u": math.hypot(p[key + "_u"], ua),
+        "size_error_fitted": c * p["particles"] ** (-1.0 / 3.0),
+        "size_error_fitted_u": uc * p["particles"] ** (-1.0 / 3.0)} for p in ok]
+    return out
+
+
+def pareto(points):
+    ok = [p for p in points if "packing_density_bulk_eq8" in p]
+    if not ok:
+        return {"skipped": "no configuration ran"}
+    ref = max(ok, key=lambda p: p["cpu_s"])
+    rows = []
+    for p in ok:
+        e = abs(p["packing_density_bulk_eq8"] - ref["packing_density_bulk_eq8"])
+        u = 0.0 if p is ref else math.hypot(p["packing_density_bulk_eq8_u"], ref["packing_density_bulk_eq8_u"])
+        rows.append({"particles": p["particles"], "dt_s": p["dt_s"], "cycles": p["cycles"],
+                     "settle_window_cycles": p["settle_window_cycles"],
+                     "packing_density_bulk_eq8": p["packing_density_bulk_eq8"],
+                     "packing_density_bulk_eq8_u": p["packing_density_bulk_eq8_u"],
+                     "abs_error_vs_reference": e, "abs_error_vs_reference_u": u,
+                     "error_resolved": p is not ref and e > 2.0 * u,
+                     "cpu_s": p["cpu_s"], "wall_s": p["wall_s"], "reference": p is ref,
+                     "default": (p["particles_requested"] == 800 and p["dt_s"] == DEFAULT["dt_s"]
+                                 and p["cycles"] == DEFAULT["cycles"]
+                                 and p["settle_window_cycles"] == DEFAULT["settle_window_cycles"])})
+    for r in rows:
+        r["on_front"] = not any(q is not r and q["cpu_s"] <= r["cpu_s"]
+                                and q["abs_error_vs_reference"] <= r["abs_error_vs_reference"]
+                                and (q["cpu_s"], q["abs_error_vs_reference"]) != (r["cpu_s"], r["abs_error_vs_reference"])
+                                for q in rows)
+    rows.sort(key=lambda r: r["cpu_s"])
+    default = [r for r in rows if r["default"]]
+    return {"reference": "the run of most CPU seconds: " + (
+                f"{ref['particles']} particles, dt {ref['dt_s']:g} s, cycles {ref['cycles']:g}, "
+                f"window {ref['settle_window_cycles']:g}"),
+            "error": "|rho - rho_ref|, u = both u in quadrature (independent replicas); resolved when > 2 u",
+            "points": rows,
+            "default_on_front": default[0]["on_front"] if default else None}
+
+
+def report(path):
+    """Markdown tables of a document this script wrote (docs/twin.md, docs/performance.md)."""
+    with open(path) as f:
+        doc = json.load(f)
+    fit = doc.get("size_fit", {})
+    print("| N (particles) | dt (s) | cycles cap | window | ρ predicted ± u | u_replicas | u_extrapolation | "
+          "ρ at the end ± u | vibrated cycles | law | converged | CPU s | wall s |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---|---|:-:|---:|---:|")
+    for p in doc["runs"]:
+        if "packing_density_bulk_eq8" not in p:
+            continue
+        fin = p.get("final_packing_density_bulk_eq8")
+        finu = p.get("final_packing_density_bulk_eq8_u")
+        vib = ", ".join(f"{c:.1f}" for c in p.get("replica_vibrated_cycles", []) if c is not None)
+        print(f"| {p['particles']} | {p['dt_s']:g} | {p['cycles']:g} | {p['settle_window_cycles']:g} | "
+              f"{p['packing_density_bulk_eq8']:.4f} ± {p['packing_density_bulk_eq8_u']:.4f} | {p['u_replicas']:.4f} | "
+              f"{p['u_extrapolation']:.4f} | " + (f"{fin:.4f} ± {finu:.4f}" if fin is not None and finu is not None else "—")
+              + f" | {vib} | {p['law']} | {'yes' if p['converged'] else 'no'} | {p['cpu_s']:.0f} | {p['wall_s']:.0f} |")
+    if "rho_inf" in fit:
+        print(f"\nρ_inf = {fit['rho_inf']:.4f} ± {fit['rho_inf_u']:.4f}, c = {fit['c']:.3f} ± {fit['c_u']:.3f} "
+              f"(χ² = {fit['chi2']:.2f}, {fit['dof']} dof)")
+        for e in fit["size_error"]:
+            print(f"- N = {e['particles']}: e = {e['size_error']:+.4f} ± {e['size_error_u']:.4f}, "
+                  f"fitted c N^-1/3 = {e['size_error_fitted']:+.4f} ± {e['size_error_fitted_u']:.4f}")
+    for key in ("size_fit_final",):
+        f2 = doc.get(key, {})
+        if "rho_inf" in f2:
+            print(f"\n{key}: ρ_inf = {f2['rho_inf']:.4f} ± {f2['rho_inf_u']:.4f}, c = {f2['c']:.3f} ± {f2['c_u']:.3f} "
+                  f"(χ² = {f2['chi2']:.2f}, {f2['dof']} dof)")
+    fr = doc.get("front")
+    if fr and "points" in fr:
+        print(f"\nreference: {fr['reference']}\n")
+        print("| N | dt (s) | cycles cap | window | ρ ± u | \\|ρ − ρ_ref\\| ± u | resolved | CPU s | wall s | front |")
+        print("|---:|---:|---:|---:|---:|---:|:-:|---:|---:|:-:|")
+        for r in fr["points"]:
+            tag = " (reference)" if r["reference"] else (" (default)" if r["default"] else "")
+            print(f"| {r['particles']}{tag} | {r['dt_s']:g} | {r['cycles']:g} | {r['settle_window_cycles']:g} | "
+                  f"{r['packing_density_bulk_eq8']:.4f} ± {r['packing_density_bulk_eq8_u']:.4f} | "
+                  f"{r['abs_error_vs_reference']:.4f} ± {r['abs_error_vs_reference_u']:.4f} | "
+                  f"{'yes' if r['error_resolved'] else 'no'} | {r['cpu_s']:.0f} | {r['wall_s']:.0f} | "
+                  f"{'on' if r['on_front'] else ''} |")
+        print(f"\ndefault on the front: {fr['default_on_front']}")
+
+
+def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--report":
+        report(sys.argv[2])
+        return 0
+    here = os.path.dirname(os.path.abspath(__file__))
+    repo = os.path.dirname(here)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--rigtwin", default=os.path.join(repo, "build", "rigtwin"))
+    ap.add_argument("--experiment", type=int, default=5, help="demo experiment with a sensor run (3, 5 or 11)")
+    ap.add_argument("--sizes", default="800,1600,3200", help="particle counts, comma separated")
+    ap.add_argument("--replicas", type=int, default=3)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--dt-s", type=float, default=DEFAULT["dt_s"])
+    ap.add_argument("--cycles", type=float, default=DEFAULT["cycles"], help="cycles cap of the size runs")
+    ap.add_argument("--settle-window-cycles", type=float, default=DEFAULT["settle_window_cycles"])
+    ap.add_argument("--max-vibration-s", type=float, default=None)
+    ap.add_argument("--front", action="store_true", help="also run time against error at the first size")
+    ap.add_argument("--front-dt-s", default="4e-6,1e-6")
+    ap.add_argument("--front-cycles", default="15,60")
+    ap.add_argument("--front-windows", default="3")
+    ap.add_argument("--front-configs", default=None,
+                    help="explicit front points particles:dt_s:cycles:window,... (replaces the three lists above)")
+    ap.add_argument("--import", dest="import_", default=None,
+                    help="a document this script wrote before: its runs whose configuration, replicas and experiment "
+                         "match a planned one are taken over instead of run again (marked imported)")
+    ap.add_argument("--budget-s", type=float, default=None, help="skip configurations predicted to end past this wall time")
+    ap.add_argument("--parallel-configs", type=int, default=1,
+                    help="configurations run at once (each with its --jobs replicas); above 1, --budget-s is ignored")
+    ap.add_argument("--dir", default=None, help="work folder (default: a temporary one, removed)")
+    ap.add_argument("--keep", action="store_true", help="keep each run's database and logs")
+    ap.add_argument("--partial", default=None, help="rewrite this file with the document after each configuration")
+    args = ap.parse_args()
+    if args.replicas < 1 or args.jobs < 1:
+        ap.error("--replicas and --jobs must be at least 1")
+    sizes = [int(s) for s in args.sizes.split(",") if s]
+    if not sizes:
+        ap.error("--sizes: at least one size")
+    base = {"dt_s": args.dt_s, "cycles": args.cycles, "settle_window_cycles": args.settle_window_cycles}
+    plan = [dict(base, particles=n, role="size") for n in sizes]
+    if args.front:
+        n0 = sizes[0]
+        if args.front_configs is not None:
+            front = []
+            for item in (x for x in args.front_configs.split(",") if x):
+                n, dt, cyc, win = item.split(":")
+                front.append({"dt_s": float(dt), "cycles": float(cyc), "settle_window_cycles": float(win),
+                              "particles": int(n), "role": "front"})
+        else:
+            front = [dict(base, particles=n0, dt_s=float(x), role="front") for x in args.front_dt_s.split(",") if x]
+            front += [dict(base, particles=n0, cycles=float(x), role="front") for x in args.front_cycles.split(",") if x]
+            front += [dict(base, particles=n0, settle_window_cycles=float(x), role="front")
+                      for x in args.front_windows.split(",") if x]
+        if args.front_configs is not None:
+            plan += front  # in the order given, after the sizes
+        else:
+            # Interleave by predicted cost (N / dt), the size runs keeping their order among themselves.
+            plan = [plan[0]] + sorted(plan[1:] + front,
+                                      key=lambda c: c["particles"] / c["dt_s"] * (2 if c["role"] == "front" else 1))
+
+    workdir = args.dir or tempfile.mkdtemp(prefix="twin_size_")
+    os.makedirs(workdir, exist_ok=True)
+    t_start, started = time.monotonic(), time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    doc = {"program": "bench/twin_size_study.py", "command": shlex.join([sys.executable] + sys.argv),
+           "commit": git_commit(repo), "machine": machine(), "started_utc": started,
+           "experiment": args.experiment, "replicas": args.replicas, "jobs": args.jobs,
+           "niceness": os.nice(0), "defaults": {**DEFAULT, "particles": 800},
+           "cpu_s_means": "user + system of the rigtwin process and all its threads (os.wait4)",
+           "runs": [], "skipped": []}
+    imported = []
+    if args.import_:
+        with open(args.import_) as f:
+            old = json.load(f)
+        if old.get("experiment") == args.experiment and old.get("replicas") == args.replicas:
+            imported = [p for p in old.get("runs", []) if "packing_density_bulk_eq8" in p]
+        doc["imported_from"] = {"file": args.import_, "command": old.get("command"), "commit": old.get("commit"),
+                                "started_utc": old.get("started_utc"), "machine": old.get("machine")}
+    first, pending = None, []
+    for cfg in plan:
+        role = cfg.pop("role")
+        key = (cfg["particles"], cfg["dt_s"], cfg["cycles"], cfg["settle_window_cycles"])
+        match = [p for p in imported
+                 if (p["particles_requested"], p["dt_s"], p["cycles"], p["settle_window_cycles"]) == key]
+        if match:
+            point = dict(match[0], role=role, imported=True)
+            imported.remove(match[0])
+            doc["runs"].append(point)
+            first = first or point
+            print(f"[twin_size_study] {role}: {cfg} imported", file=sys.stderr, flush=True)
+            continue
+        if args.parallel_configs > 1:
+            pending.append((cfg, role))
+            continue
+        if args.budget_s is not None and first is not None:
+            vib = [c for c in first.get("replica_vibrated_cycles", []) if c]
+            cyc = (cfg["cycles"] + 2.0) / (sum(vib) / len(vib)) if vib else cfg["cycles"] / first["cycles"]
+            pred = (first["wall_s"] * (cfg["particles"] / first["particles_requested"])
+                    * (first["dt_s"] / cfg["dt_s"]) * cyc)
+            elapsed = time.monotonic() - t_start
+            if elapsed + pred > args.budget_s:
+                doc["skipped"].append(dict(cfg, role=role, predicted_wall_s=pred,
+                                           reason=f"predicted to end at {elapsed + pred:.0f} s, past --budget-s {args.budget_s:g}"))
+                continue
+        print(f"[twin_size_study] {role}: {cfg}", file=sys.stderr, flush=True)
+        point = run_config(args, cfg, workdir)
+        point["role"] = role
+        print(f"[twin_size_study]   -> rho {point.get('packing_density_bulk_eq8')} +- {point.get('packing_density_bulk_eq8_u')}"
+              f" N {point.get('particles')} cpu {point['cpu_s']:.1f} s wall {point['wall_s']:.1f} s", file=sys.stderr, flush=True)
+        doc["runs"].append(point)
+        if first is None and "packing_density_bulk_eq8" in point:
+            first = point
+        doc["size_fit"] = size_fit([p for p in doc["runs"] if p["role"] == "size"])
+        if args.front:
+            doc["front"] = pareto(doc["runs"])
+        doc["total_wall_s"] = time.monotonic() - t_start
+        doc["total_cpu_s"] = sum(p["cpu_s"] for p in doc["runs"])
+        if args.partial:
+            with open(args.partial + ".tmp", "w") as f:
+                json.dump(doc, f, indent=1)
+            os.replace(args.partial + ".tmp", args.partial)
+    if pending:
+        from concurrent.futures import ThreadPoolExecutor
+        with ThreadPoolExecutor(max_workers=args.parallel_configs) as pool:
+            points = list(pool.map(lambda cr: run_config(args, cr[0], workdir), pending))
+        for (cfg, role), point in zip(pending, points):
+            point["role"] = role
+            doc["runs"].append(point)
+    doc["size_fit"] = size_fit([p for p in doc["runs"] if p["role"] == "size"])
+    # The same law fitted to the beds as measured at the end of the vibration (mean of the replicas
+    # ± sd / sqrt(K)): the size trend without the extrapolation to the experiment's duration.
+    doc["size_fit_final"] = size_fit([p for p in doc["runs"] if p["role"] == "size"],
+                                     key="final_packing_density_bulk_eq8")
+    if args.front:
+        doc["front"] = pareto(doc["runs"])
+    doc["total_wall_s"] = time.monotonic() - t_start
+    doc["total_cpu_s"] = sum(p["cpu_s"] for p in doc["runs"])
+    doc["finished_utc"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    doc["machine"]["load_average_1_5_15_min_at_end"] = list(os.getloadavg())
+    if not args.dir:
+        shutil.rmtree(workdir, ignore_errors=True)
+    json.dump(doc, sys.stdout, indent=1)
+    print()
+    failed = [p for p in doc["runs"] if p.get("exit_status") != 0]
+    return 1 if failed or not doc["runs"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -182,6 +182,30 @@ def size_fit(points, key="packing_density_bulk_eq8"):
     return out
 
 
+def size_fit_replicas(points):
+    """The same law by ordinary least squares over every replica's own prediction, u from the
+    residual scatter (s^2 (X^T X)^-1): the replicas' spread weighs the sizes, not their stated u
+    (which one poorly identified law can inflate, see docs/twin.md)."""
+    xs, ys = [], []
+    for p in points:
+        for v in p.get("replica_values") or []:
+            xs.append(p["particles"] ** (-1.0 / 3.0))
+            ys.append(v)
+    out = {"law": "rho(N) = rho_inf + c * N^(-1/3)", "value": "replica_values", "weights": "equal",
+           "u_from": "residual scatter", "points": len(xs)}
+    if len(set(xs)) < 2 or len(xs) < 3:
+        out["skipped"] = "fewer than two sizes or three replicas"
+        return out
+    a, c, cov, chi2, dof = wls_line(xs, ys, [1.0] * len(xs))
+    s2 = chi2 / dof
+    out.update({"rho_inf": a, "rho_inf_u": math.sqrt(cov[0][0] * s2), "c": c, "c_u": math.sqrt(cov[1][1] * s2),
+                "residual_sd": math.sqrt(s2), "dof": dof})
+    out["size_error_fitted"] = [{"particles": n, "size_error_fitted": c * n ** (-1.0 / 3.0),
+                                 "size_error_fitted_u": out["c_u"] * n ** (-1.0 / 3.0)}
+                                for n in sorted({p["particles"] for p in points if p.get("replica_values")})]
+    return out
+
+
 def pareto(points):
     ok = [p for p in points if "packing_density_bulk_eq8" in p]
     if not ok:
@@ -240,6 +264,12 @@ def report(path):
         for e in fit["size_error"]:
             print(f"- N = {e['particles']}: e = {e['size_error']:+.4f} ± {e['size_error_u']:.4f}, "
                   f"fitted c N^-1/3 = {e['size_error_fitted']:+.4f} ± {e['size_error_fitted_u']:.4f}")
+    f3 = doc.get("size_fit_replicas", {})
+    if "rho_inf" in f3:
+        print(f"\nsize_fit_replicas: ρ_inf = {f3['rho_inf']:.4f} ± {f3['rho_inf_u']:.4f}, c = {f3['c']:.3f} ± {f3['c_u']:.3f} "
+              f"(residual sd {f3['residual_sd']:.4f}, {f3['dof']} dof)")
+        for e in f3["size_error_fitted"]:
+            print(f"- N = {e['particles']}: c N^-1/3 = {e['size_error_fitted']:+.4f} ± {e['size_error_fitted_u']:.4f}")
     for key in ("size_fit_final",):
         f2 = doc.get(key, {})
         if "rho_inf" in f2:
@@ -391,6 +421,7 @@ def main():
     # ± sd / sqrt(K)): the size trend without the extrapolation to the experiment's duration.
     doc["size_fit_final"] = size_fit([p for p in doc["runs"] if p["role"] == "size"],
                                      key="final_packing_density_bulk_eq8")
+    doc["size_fit_replicas"] = size_fit_replicas([p for p in doc["runs"] if p["role"] == "size"])
     if args.front:
         doc["front"] = pareto(doc["runs"])
     doc["total_wall_s"] = time.monotonic() - t_start

@@ -3,6 +3,7 @@
 
   twin_size_study.py [--rigtwin build/rigtwin] [--experiment 5] [--sizes 800,1600,3200]
                      [--replicas 3] [--jobs 2] [--front] [--budget-s 2700] > docs/twin_size.json
+  twin_size_study.py --report docs/twin_size.json    # the Markdown tables of docs/twin.md, docs/performance.md
 
 Each configuration (particles N, dt, cycles cap, settle window) runs in a fresh lab database made
 by `rigtwin demo --no-twin` (embedded demo: iron 30 +- 6 um Gaussian powder; experiments 3, 5 and

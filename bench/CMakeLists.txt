@@ -27,7 +27,8 @@ rigtwin_target_defaults(paper_table1)
 
 # The paper's grid (Fig. 7-9) and Table 1's linear spring run with the twin (issue 14): a Python
 # (stdlib) script over the rigtwin binary, printing one JSON document (docs/paper_grid.json).
-# The smoke test (~5 s, label bench) runs a 2-point grid and one k_n on a 160-particle bed.
+# The smoke test (~5-20 s, labels bench and long) runs a 2-point grid and one k_n on a 160-particle bed;
+# the size study's smoke (~50 s idle) runs two sizes of one replica (docs/twin_size.json is the study).
 if(RIGTWIN_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
@@ -35,6 +36,14 @@ if(RIGTWIN_BUILD_TESTS)
              COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/paper_grid.py
                      -DEXE=$<TARGET_FILE:rigtwin> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/paper_grid_smoke
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/paper_grid_smoke.cmake)
-    set_tests_properties(paper_grid_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
+    # label long as well: it runs the rigtwin binary, several times slower in the sanitizer builds that
+    # run the default suite again (.ci/run); `ctest --preset long -R smoke` runs both smokes.
+    set_tests_properties(paper_grid_smoke PROPERTIES LABELS "bench;long" TIMEOUT 300)
+    add_test(NAME twin_size_study_smoke
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE}
+                     -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/twin_size_study.py -DEXE=$<TARGET_FILE:rigtwin>
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/twin_size_smoke
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/twin_size_smoke.cmake)
+    set_tests_properties(twin_size_study_smoke PROPERTIES LABELS "bench;long" TIMEOUT 600)
   endif()
 endif()

@@ -11,6 +11,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -81,11 +85,13 @@ struct DemoPlan {
 // strobe series, compaction-law fit, extrapolation to the experiment's vibration duration,
 // container correction); step 8: a small sweep, the report's lines. All small on purpose so the
 // whole demo stays within about 3 minutes on two cores: the bed at the 20-radii wall limit (806
-// particles), 2 replicas of 10 cycles each (the fewest readings a compaction fit takes, with
-// spares), no stop rule (two windows do not fit in 10 cycles), the sweep 3 cycles capped at
-// 0.15 s. The report says so: the predictions are "not converged" with 2 replicas.
-constexpr int cDemoReplicas = 2;
-constexpr double cDemoPredictionCycles = 10.0;
+// particles), one replica of 7 cycles per experiment (8 stroboscopic readings: the fewest a
+// compaction fit takes, 7, and one spare), the experiments `jobs` at a time, no stop rule (its two
+// windows do not fit in 7 cycles), the sweep 3 cycles capped at 0.15 s. Measured on two idle
+// cores: 2 replicas took 279 s; a 4 us step (half the cost) overlaps a vibrated bed past 0.2 r.
+// The text says so: the predictions are "not converged", their u has no replica term.
+constexpr int cDemoReplicas = 1;
+constexpr double cDemoPredictionCycles = 7.0;
 
 void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
                     const std::map<std::string, std::int64_t>& ids,
@@ -113,14 +119,40 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
     const db::Container container = *db::find_container(conn, demo::cContainer);
     bed_plan = twin::plan_shared_bed(conn, ctx, powder, container, o);
     bed = twin::ensure_settled_bed(conn, ctx, powder, container, bed_plan, o);
+    std::vector<std::int64_t> experiments;
     for (const auto& p : plan) {
       const std::int64_t id = ids.at(p.label);
-      if (run_of_experiment.count(id) == 0) continue;
-      ProgressLine line(fmt::format("demo twin of experiment {}", id));
-      twin::PredictionRequest req;
-      req.jobs = jobs;
-      req.on_progress = [&](double f, double e) { line.update(f, e); };
-      twins.push_back(twin::twin_experiment(conn, ctx, id, po, req));
+      if (run_of_experiment.count(id) != 0) experiments.push_back(id);
+    }
+    // `jobs` experiments at a time, each in its own thread with its own connection (WAL and
+    // BEGIN IMMEDIATE serialise the short writes, as a sweep's points); results in plan order.
+    twins.resize(experiments.size());
+    std::vector<std::exception_ptr> failed(experiments.size());
+    std::atomic<std::size_t> next{0};
+    ProgressLine predicting("demo predictions");
+    std::mutex done_mutex;
+    std::size_t done = 0;
+    auto worker = [&] {
+      for (std::size_t k = next++; k < experiments.size(); k = next++) {
+        try {
+          auto c = open_db_for_read(db_file.string());
+          twin::PredictionRequest req;
+          req.jobs = 1;
+          twins[k] = twin::twin_experiment(c, ctx, experiments[k], po, req);
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+        const std::lock_guard lock(done_mutex);
+        ++done;
+        predicting.update(static_cast<double>(done) / static_cast<double>(experiments.size()),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int j = 0; j < std::max(1, std::min<int>(jobs, static_cast<int>(experiments.size()))); ++j) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+    for (const auto& e : failed) {
+      if (e) std::rethrow_exception(e);
     }
     std::vector<twin::TwinRunRequest> requests;
     for (const double a_mm : {0.3, 0.525}) {
@@ -156,9 +188,9 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
                       bed.checkpoint_path, bed_plan.particle_count, bed.reused ? "reused" : "settled now", runs, ran,
                       runs - ran, wall);
   for (const auto& n : bed_plan.notes) text << "   " << n << '\n';
-  text << fmt::format("   predictions: {} replicas of {:g} cycles each, no stop rule (a demonstration: `rigtwin twin run` "
-                      "defaults to 3 replicas, up to 30 cycles, settled by the stop rule)\n",
-                      cDemoReplicas, cDemoPredictionCycles);
+  text << fmt::format("   predictions: {} replica{} of {:g} cycles per experiment, no stop rule (a demonstration: "
+                      "`rigtwin twin run` defaults to 3 replicas, up to 30 cycles settled by the stop rule)\n",
+                      cDemoReplicas, cDemoReplicas == 1 ? "" : "s", cDemoPredictionCycles);
   out["twin"] = {{"settled_bed", bed.checkpoint_path}, {"particles", bed_plan.particle_count}, {"wall_s", wall},
                  {"runs_new", ran}, {"replicas", cDemoReplicas}, {"prediction_cycles", cDemoPredictionCycles},
                  {"predictions", nlohmann::json::array()}, {"runs", nlohmann::json::array()}};

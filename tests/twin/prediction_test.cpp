@@ -91,7 +91,7 @@ TEST(TwinPrediction, ContainerCorrectionShiftsTheValueAndJoinsU) {
   EXPECT_NEAR(cor.value, raw.value + mean, 1e-15);
   double var = 0.0;
   for (const double x : c) var += (x - mean) * (x - mean);
-  const double u_corr = std::sqrt(var / 2.0 / 3.0);
+  const double u_corr = std::hypot(std::sqrt(var / 2.0 / 3.0), cWallLayerModelU);
   EXPECT_NEAR(cor.u, std::sqrt(raw.u * raw.u + u_corr * u_corr), 1e-15);
   EXPECT_NE(cor.content_hash, raw.content_hash);
   EXPECT_NE(prediction_line(cor).find("in the real container"), std::string::npos) << prediction_line(cor);

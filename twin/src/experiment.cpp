@@ -1,6 +1,8 @@
 // The twin of one stored experiment (see experiment.hpp).
 #include "rigtwin/twin/experiment.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -47,6 +49,20 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
   const MeasuredVibration mv = measured_vibration(conn, t.experiment);
   t.sensor_run_id = mv.run_id;
   const std::vector<TwinAxis> axes = mv.twin_axes();
+  if (!axes.empty() && o.settle_window_cycles == 0.0) {
+    // Without the stop rule (whose own minimum scene_spec.cpp checks) the cap alone sets the
+    // readings: refuse a cap too short to fit before any bed is settled or run.
+    const StrobePlan sp = strobe_plan(axes);
+    const double f_min = 1.0 / sp.period_s;
+    const double length_s = vibration_length_s(o, f_min);
+    const int readings = length_s >= sp.first_s ? static_cast<int>(std::floor((length_s - sp.first_s) / sp.period_s)) + 1 : 0;
+    if (readings < cMinFitReadings) {
+      throw TwinError(Subject::stop_rule,
+                      fmt::format("a prediction fits at least {} stroboscopic readings (one per cycle), but the "
+                                  "vibration capped at {:.4g} s ({:g} cycles at {:.4g} Hz, at most {:.4g} s) gives {}",
+                                  cMinFitReadings, length_s, o.cycles, f_min, o.max_vibration_s, readings));
+    }
+  }
   const TwinBed plan = plan_shared_bed(conn, ctx, t.powder, t.container, o);
   for (const TwinAxis& a : axes) {
     spdlog::info("experiment {}: {} axis A = {:.4f} mm, f = {:.3f} Hz, phi = {:+.3f} rad (sensor run {})", experiment_id,

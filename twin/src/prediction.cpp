@@ -190,7 +190,8 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   double c_mean = 0.0, c_var = 0.0;
   for (const double c : corrections) c_mean += c / n;
   for (const double c : corrections) c_var += (c - c_mean) * (c - c_mean);
-  const double u_corr = correct && corrections.size() > 1 ? std::sqrt(c_var / (n - 1.0) / n) : 0.0;
+  const double u_corr_replicas = correct && corrections.size() > 1 ? std::sqrt(c_var / (n - 1.0) / n) : 0.0;
+  const double u_corr = correct ? std::hypot(u_corr_replicas, cWallLayerModelU) : 0.0;
   hashes.push_back(correct ? "wall_layer" : "none");
 
   db::PredictionRecord& r = p.record;
@@ -217,7 +218,8 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
       {"u_contains", "u^2 = u_replicas^2 + u_extrapolation^2 + u_correction^2: u_replicas = sd of the replicas' "
                      "values / sqrt(K); u_extrapolation = rms of the replicas' model-averaged u (Burnham & Anderson "
                      "2002 Eq. 4.9: fit and choice of law); u_correction = sd of the replicas' container corrections "
-                     "/ sqrt(K) (0 for one replica or no correction); no finite-size term"},
+                     "/ sqrt(K) combined with the layer model's own u (0.010, its largest miss between simulated containers); 0 "
+                     "without the correction"},
       {"correction", r.correction},
       {"container_correction", correct ? nlohmann::json(c_mean) : nlohmann::json(nullptr)},
       {"u_correction", u_corr},

@@ -91,6 +91,11 @@ sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
   return s;
 }
 
+double vibration_length_s(const TwinOptions& o, double lowest_frequency_hz) noexcept {
+  const double period = 1.0 / lowest_frequency_hz;
+  return std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
+}
+
 sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::filesystem::path& base_dir,
                              const std::string& checkpoint_path, const std::vector<TwinAxis>& axes,
                              const std::vector<MeasuredTrace>& traces) {
@@ -103,7 +108,7 @@ sim::SceneSpec vibrate_scene(const TwinBed& b, const TwinOptions& o, const std::
   const double period = 1.0 / f_min;
   // `cycles` periods plus one period of ramp in and one of ramp out, capped at max_vibration_s
   // (never below the two ramps).
-  const double length_s = std::max(std::min(period * (o.cycles + 2.0), o.max_vibration_s), 2.0 * period);
+  const double length_s = vibration_length_s(o, f_min);
   std::string what = "vibrate " + b.powder_name + " in " + b.container_name + ":";
   for (const TwinAxis& a : axes) what += fmt::format(" {} {:.4g} mm {:.4g} Hz", a.axis, a.amplitude_m * 1e3, a.frequency_hz);
   if (o.drive == Drive::series) what += fmt::format(" (measured series, low-pass {:g} f)", o.lowpass_harmonics);

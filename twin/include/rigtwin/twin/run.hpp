@@ -34,6 +34,10 @@ inline constexpr const char* cContainerCorrectionResult = "container_correction"
 /// wall to axis, so 2 d is the thickest layer that leaves it a core; what ordering remains beyond
 /// it counts as core. The profile's shell width is a quarter diameter.
 inline constexpr double cWallLayerDiameters = 2.0;
+/// The layer model's own standard uncertainty, added to the prediction's u with the correction:
+/// the largest miss measured between simulated containers of 10, 20 and 40 d (0.0101, 20 d
+/// mapped onto 40 d; tests/sim/wall_layer_long_test.cpp, docs/twin.md "The container's size").
+inline constexpr double cWallLayerModelU = 0.010;
 inline constexpr double cProfileShellDiameters = 0.25;
 
 struct TwinRunRequest {

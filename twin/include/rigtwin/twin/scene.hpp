@@ -175,6 +175,12 @@ struct StrobePlan {
   double first_s = 0.0;  ///< the first crossing after the ramp in (one period of the lowest frequency)
 };
 [[nodiscard]] StrobePlan strobe_plan(const std::vector<TwinAxis>& axes);
+/// The vibrate stage's length: `cycles` periods of the lowest frequency plus one of ramp in and one
+/// of ramp out, capped at max_vibration_s, never below the two ramps.
+[[nodiscard]] double vibration_length_s(const TwinOptions& o, double lowest_frequency_hz) noexcept;
+/// The fewest stroboscopic readings a prediction fits: the compaction laws' largest parameter
+/// count (4, and the scatter) + 2 (model/compaction_law.hpp).
+inline constexpr int cMinFitReadings = 7;
 
 /// The scene as text: sim::write_scene with paths relative to `base_dir`.
 [[nodiscard]] std::string scene_text(const sim::SceneSpec& scene, const std::filesystem::path& base_dir);

@@ -128,8 +128,12 @@ CompactionSelection select_compaction_law(const CompactionSeries& series,
   sel.fits.reserve(laws.size());
   for (CompactionLaw law : laws) sel.fits.push_back(fit_compaction(series, law, options));
 
+  // A covariance whose diagonal is not > 0 is not one (J^T W J numerically singular: a parameter
+  // the data do not see, e.g. a stretched exponential with beta ~ 150, a step): its delta-method
+  // u would be 0 and pass for certainty.
   const auto usable = [](const CompactionFit& f) {
-    return f.converged && std::isfinite(f.aicc) && f.covariance.allFinite();
+    return f.converged && std::isfinite(f.aicc) && f.covariance.allFinite() && f.covariance.size() > 0 &&
+           (f.covariance.diagonal().array() > 0.0).all();
   };
   const double inf = std::numeric_limits<double>::infinity();
   double best = inf;
@@ -172,6 +176,19 @@ CompactionExtrapolation extrapolate(const CompactionFit& fit, double t_target_s)
   return e;
 }
 
+namespace {
+
+std::string fmt_unidentified(const CompactionPrediction& pr, double t_target_s) {
+  std::string why;
+  for (const CompactionExtrapolation& e : pr.per_law) {
+    why += (why.empty() ? "" : ", ") + std::string(law_name(e.law)) + " u = " + std::to_string(e.u);
+  }
+  return "no law's extrapolation to " + std::to_string(t_target_s) + " s is identified by the series (" + why +
+         "; at most " + std::to_string(cUnidentifiedExtrapolationU) + " counts)";
+}
+
+}  // namespace
+
 CompactionPrediction predict_compaction(const CompactionSelection& selection, double t_target_s) {
   require_target(t_target_s);
   CompactionPrediction pr;
@@ -180,6 +197,23 @@ CompactionPrediction predict_compaction(const CompactionSelection& selection, do
   pr.weights = selection.weights;
   for (const CompactionFit& f : selection.fits) pr.per_law.push_back(extrapolate(f, t_target_s));
 
+  // A law whose extrapolation u is not finite or exceeds cUnidentifiedExtrapolationU says only that
+  // the series does not identify it (its parameters run along a ridge, e.g. the inverse-log's
+  // B, tau -> inf at fixed B / tau): it carries nothing about rho(T), and its Eq. 4.9 term would
+  // swamp the others (a weight of 0.055 at u = 2.2 made a prediction's u 0.09 where the replicas
+  // agreed to 5e-4; docs/twin.md "Finite size"). It leaves the average; the others renormalise.
+  double kept = 0.0;
+  for (std::size_t i = 0; i < pr.per_law.size(); ++i) {
+    if (!(pr.per_law[i].u <= cUnidentifiedExtrapolationU)) pr.weights[i] = 0.0;
+    kept += pr.weights[i];
+  }
+  if (!(kept > 0.0)) {
+    throw InputError("series", fmt_unidentified(pr, t_target_s));
+  }
+  for (double& w : pr.weights) w /= kept;
+  if (!(pr.weights[pr.selected] > 0.0)) {
+    pr.selected = static_cast<std::size_t>(std::max_element(pr.weights.begin(), pr.weights.end()) - pr.weights.begin());
+  }
   // Burnham & Anderson 2002: rho_bar = sum w_i rho_i; Eq. 4.9 u = sum w_i sqrt(u_i^2 + (rho_i -
   // rho_bar)^2). Laws of weight 0 (unusable fits) are skipped, so their NaN never enters.
   double mean = 0.0;

@@ -362,6 +362,39 @@ TEST(CompactionLaw, PredictionAveragesLawsByAkaikeWeight) {
   EXPECT_GE(pr.u_selected_with_spread, pr.per_law[pr.selected].u);
 }
 
+// A law the series does not identify (its extrapolation u above cUnidentifiedExtrapolationU, as
+// an inverse-log running along its B, tau ridge did in a twin run: u = 2.2 at weight 0.055) leaves
+// the model average; the other laws renormalise, and Eq. 4.9 over them is unchanged by it.
+TEST(CompactionLaw, UnidentifiedLawLeavesTheAverage) {
+  const CompactionSeries s = synthetic(CompactionLaw::InverseLog, knight(), 60, 2e-3, 3);
+  const std::array<CompactionLaw, 3> laws{CompactionLaw::InverseLog, CompactionLaw::StretchedExponential,
+                                          CompactionLaw::Exponential};
+  CompactionSelection sel = select_compaction_law(s, laws);
+  const CompactionPrediction honest = predict_compaction(sel, 500.0);
+  // Blow up the stretched exponential's covariance: its u at 500 s goes far past the limit.
+  CompactionSelection blown = sel;
+  blown.fits[1].covariance *= 1e8;
+  blown.weights = {0.5, 0.2, 0.3};
+  const CompactionPrediction pr = predict_compaction(blown, 500.0);
+  EXPECT_GT(pr.per_law[1].u, cUnidentifiedExtrapolationU);
+  EXPECT_EQ(pr.weights[1], 0.0);
+  EXPECT_NEAR(pr.weights[0], 0.5 / 0.8, 1e-15);
+  EXPECT_NEAR(pr.weights[2], 0.3 / 0.8, 1e-15);
+  EXPECT_LT(pr.u, cUnidentifiedExtrapolationU);
+  const double mean = pr.weights[0] * pr.per_law[0].rho + pr.weights[2] * pr.per_law[2].rho;
+  EXPECT_NEAR(pr.rho, mean, 1e-15);
+  EXPECT_LT(std::abs(pr.rho - honest.rho), 0.05);
+  // Every law unidentified: the series says nothing about rho(T).
+  CompactionSelection none = sel;
+  for (auto& f : none.fits) f.covariance *= 1e12;
+  try {
+    (void)predict_compaction(none, 500.0);
+    FAIL() << "expected InputError(series)";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "series");
+  }
+}
+
 TEST(CompactionLaw, BadInputNamesTheField) {
   const auto where = [](auto&& f) {
     try {

@@ -142,6 +142,11 @@ struct CompactionExtrapolation {
 /// Throws InputError "t_target_s" (non-finite or <= 0).
 [[nodiscard]] CompactionExtrapolation extrapolate(const CompactionFit& fit, double t_target_s);
 
+/// The largest extrapolation u a law may have and still enter the model average: half the range a
+/// solid fraction can take (0 to ~0.74). A larger u only says the series does not identify the
+/// law (predict_compaction).
+inline constexpr double cUnidentifiedExtrapolationU = 0.37;
+
 struct CompactionPrediction {
   double t_s = 0.0;
   /// Model average rho_bar = sum_i w_i rho_i over the laws with Akaike weight w_i > 0
@@ -153,15 +158,20 @@ struct CompactionPrediction {
   /// parameter uncertainty and the spread between laws (the doubt about which law holds); it
   /// does not carry the scatter of a single future reading.
   double u = 0.0;
-  std::size_t selected = 0;  ///< index of min AICc (as CompactionSelection::best)
+  /// Index of min AICc (as CompactionSelection::best), or of the largest weight when that law's
+  /// extrapolation is unidentified.
+  std::size_t selected = 0;
   /// The selected law's u combined in quadrature with the largest |rho_i - rho_selected| over
   /// the laws with weight > 0.001: a cruder bound, not used for rho / u.
   double u_selected_with_spread = 0.0;
   std::vector<CompactionExtrapolation> per_law;  ///< in the selection's order
-  std::vector<double> weights;                   ///< the selection's Akaike weights
+  /// The selection's Akaike weights, those of laws whose extrapolation u is not finite or above
+  /// cUnidentifiedExtrapolationU set to 0 and the rest renormalised.
+  std::vector<double> weights;
 };
 
-/// Throws InputError "t_target_s" (non-finite or <= 0).
+/// Throws InputError "t_target_s" (non-finite or <= 0), and InputError "series" when no law's
+/// extrapolation to t_target_s is identified (every u above cUnidentifiedExtrapolationU).
 [[nodiscard]] CompactionPrediction predict_compaction(const CompactionSelection& selection,
                                                       double t_target_s);
 

@@ -32,6 +32,7 @@
 #include "rigtwin/report/page_file.hpp"
 #include "rigtwin/report/query.hpp"
 #include "rigtwin/twin/batch.hpp"
+#include "rigtwin/twin/error.hpp"
 #include "rigtwin/twin/experiment.hpp"
 #include "rigtwin/twin/vibration.hpp"
 #include "twin_cli.hpp"
@@ -85,13 +86,14 @@ struct DemoPlan {
 // strobe series, compaction-law fit, extrapolation to the experiment's vibration duration,
 // container correction); step 8: a small sweep, the report's lines. All small on purpose so the
 // whole demo stays within about 3 minutes on two cores: the bed at the 20-radii wall limit (806
-// particles), one replica of 7 cycles per experiment (8 stroboscopic readings: the fewest a
-// compaction fit takes, 7, and one spare), the experiments `jobs` at a time, no stop rule (its two
-// windows do not fit in 7 cycles), the sweep 3 cycles capped at 0.15 s. Measured on two idle
-// cores: 2 replicas took 279 s; a 4 us step (half the cost) overlaps a vibrated bed past 0.2 r.
-// The text says so: the predictions are "not converged", their u has no replica term.
+// particles), one replica of 10 cycles per experiment (11 stroboscopic readings: 8, one above
+// the fewest a compaction fit takes, left one law unidentified after an engine change moved the
+// trajectories by round-off), the experiments `jobs` at a time, no stop rule (its two windows
+// do not fit), the sweep 3 cycles capped at 0.15 s. An experiment whose series still identifies
+// no law is reported without a prediction rather than ending the demo. The text says so: the
+// predictions are "not converged", their u has no replica term.
 constexpr int cDemoReplicas = 1;
-constexpr double cDemoPredictionCycles = 7.0;
+constexpr double cDemoPredictionCycles = 10.0;
 
 void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
                     const std::map<std::string, std::int64_t>& ids,
@@ -113,6 +115,7 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
   twin::SettledBedHandle bed;
   std::vector<twin::TwinRunOutcome> outcomes;
   std::vector<twin::ExperimentTwin> twins;
+  std::vector<std::pair<std::int64_t, std::string>> unpredicted;  // experiment, why
   with_db_errors([&] {
     auto conn = open_db_for_read(db_file.string());
     const db::Powder powder = *db::find_powder(conn, demo::cPowder);
@@ -151,9 +154,22 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
     std::vector<std::thread> pool;
     for (int j = 0; j < std::max(1, std::min<int>(jobs, static_cast<int>(experiments.size()))); ++j) pool.emplace_back(worker);
     for (auto& th : pool) th.join();
-    for (const auto& e : failed) {
-      if (e) std::rethrow_exception(e);
+    // A series that identifies no law (TwinError of the stop rule) leaves that experiment without
+    // a prediction, said in the text; anything else ends the demo as before.
+    for (std::size_t k = 0; k < failed.size(); ++k) {
+      if (!failed[k]) continue;
+      try {
+        std::rethrow_exception(failed[k]);
+      } catch (const twin::TwinError& e) {
+        if (e.subject() != twin::Subject::stop_rule) throw;
+        unpredicted.emplace_back(experiments[k], e.message());
+      }
     }
+    std::vector<twin::ExperimentTwin> predicted;
+    for (std::size_t k = 0; k < twins.size(); ++k) {
+      if (!failed[k]) predicted.push_back(std::move(twins[k]));
+    }
+    twins = std::move(predicted);
     std::vector<twin::TwinRunRequest> requests;
     for (const double a_mm : {0.3, 0.525}) {
       for (const double f : {15.0, 30.0}) {
@@ -206,6 +222,10 @@ void run_demo_twins(const fs::path& db_file, const std::vector<DemoPlan>& plan,
     nlohmann::json j = prediction_json(p, t.prediction.reused);
     j["experiment_id"] = t.experiment.id;
     out["twin"]["predictions"].push_back(j);
+  }
+  for (const auto& [id, why] : unpredicted) {
+    text << fmt::format("   experiment #{}: no prediction: {}\n", id, why);
+    out["twin"]["predictions"].push_back({{"experiment_id", id}, {"error", why}});
   }
   text << fmt::format("   {:>5} {:>10} {:>8} {:>8} {:>7} {:>7} {:>7} {:>9} {:>7}\n", "sim", "sweep", "A (mm)",
                       "f (Hz)", "A", "B", "C", "bulk Eq.8", "wall s");

@@ -54,6 +54,7 @@ nlohmann::json report_json(const sim::RunReport& r) {
   j["physics_skipped"] = skipped;
   j["kinetic_energy_j"] = r.kinetic_energy_j;
   j["max_overlap_over_radius"] = r.max_overlap_over_radius;
+  j["peak_overlap_over_radius"] = r.peak_overlap_over_radius;
   j["particles_lost"] = r.particles_lost;
   j["memory_bytes"] = r.memory_bytes;
   j["memory_bytes_per_particle"] = r.particles ? static_cast<double>(r.memory_bytes) / static_cast<double>(r.particles) : 0.0;
@@ -116,8 +117,8 @@ void print_text(const sim::RunReport& r) {
     fmt::print("stage {} ({}): {} steps, t {:.6g} -> {:.6g} s: {}\n", s.name, s.kind, s.steps, s.start_time_s, s.end_time_s,
                s.stop_reason);
   }
-  fmt::print("kinetic energy: {:.4g} J  max overlap/radius: {:.4g}  particles lost: {}\n", r.kinetic_energy_j,
-             r.max_overlap_over_radius, r.particles_lost);
+  fmt::print("kinetic energy: {:.4g} J  max overlap/radius: {:.4g} at the end, {:.4g} at the peak  particles lost: {}\n",
+             r.kinetic_energy_j, r.max_overlap_over_radius, r.peak_overlap_over_radius, r.particles_lost);
   const auto& m = r.measurements;
   for (std::size_t k = 0; k < m.slabs.size(); ++k) {
     fmt::print("slab at {:.4g} mm: packing fraction {:.4f}{}\n", 1e3 * m.slabs[k].spec.centre_above_floor_m,

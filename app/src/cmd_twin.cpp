@@ -28,7 +28,7 @@ struct TwinArgs {
   std::int64_t experiment = 0;
   int threads = 1;
   int replicas = 3;
-  int jobs = 0;  // 0: one per core, at most one per replica
+  int jobs = 0;  // 0: all replicas up to twice the cores, else one per core
   std::string duration_s;
   bool json = false;
   TwinCliArgs size;
@@ -48,7 +48,11 @@ void run_twin_command(const TwinArgs& a) {
   twin::PredictionRequest req;
   if (!a.duration_s.empty()) req.duration_s = require_positive(parse_number(a.duration_s, "--duration-s"), "--duration-s");
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  req.jobs = a.jobs > 0 ? a.jobs : std::max(1, std::min(a.replicas, cores / std::max(1, a.threads)));
+  // Default: every replica at once while they are at most twice the cores (each of a similar
+  // length, so the cores share them and they end together: 3 on 2 cores take 1.5 runs' time
+  // rather than 2), else one per core.
+  const int slots = std::max(1, cores / std::max(1, a.threads));
+  req.jobs = a.jobs > 0 ? a.jobs : (a.replicas <= 2 * slots ? a.replicas : slots);
   ProgressLine line(fmt::format("twin of experiment {} ({} replicas, {} at once)", a.experiment, a.replicas, req.jobs));
   req.on_progress = [&](double f, double e) { line.update(f, e); };
   twin::ExperimentTwin t;
@@ -124,7 +128,7 @@ void add_twin_command(CLI::App& root) {
   run->add_option("--replicas", a->replicas, "independent beds (insertion seeds); the prediction is their mean ± "
                                              "standard error with the extrapolation's u")
       ->capture_default_str();
-  run->add_option("--jobs", a->jobs, "replicas run at once (default: one per core)")->check(CLI::Range(1, 256));
+  run->add_option("--jobs", a->jobs, "replicas run at once (default: all of them up to twice the cores, else one per core)")->check(CLI::Range(1, 256));
   run->add_option("--duration-s", a->duration_s, "vibration duration to extrapolate to (s); default: the "
                                                  "experiment's stored one");
   add_twin_size_options(run, a->size);

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/number_text.hpp"
 #include "rigtwin/sim/scene.hpp"
 #include "rigtwin/twin/drive.hpp"
 #include "rigtwin/twin/error.hpp"
@@ -34,8 +35,10 @@ void add_twin_size_options(CLI::App* cmd, TwinCliArgs& a) {
                   "stop rule: settled when the two windows' means differ by at most this many times the readings' "
                   "scatter")
       ->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  cmd->add_option("--dt-s", a.dt_s, "time step (s); the modulus is softened to 0.25 Rayleigh times at this step")
-      ->capture_default_str()->check(CLI::Range(1e-9, 1e-3));
+  cmd->add_option("--dt-s", a.dt_s, "time step (s), or auto: the smallest particle falling from the top of the "
+                                    "insertion moves 0.09 of its radius per step; the modulus is softened to 0.25 "
+                                    "Rayleigh times at the step")
+      ->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed of the particle sizes and insertion")->capture_default_str();
 }
 
@@ -57,7 +60,13 @@ twin::TwinOptions make_twin_options(const TwinCliArgs& a) {
   o.target_particles = a.particles;
   o.max_particles = std::max<std::int64_t>(20000, 4 * a.particles);
   o.cycles = a.cycles;
-  o.dt_s = a.dt_s;
+  if (a.dt_s != "auto") {
+    const std::optional<double> dt = model::parse_finite_number(a.dt_s);
+    if (!dt || *dt < 1e-9 || *dt > 1e-3) {
+      throw InputError("--dt-s", fmt::format("a time step in seconds between 1e-9 and 1e-3, or auto; got '{}'", a.dt_s));
+    }
+    o.dt_s = *dt;
+  }
   o.max_vibration_s = a.max_vibration_s;
   o.seed = a.seed;
   try {

@@ -20,7 +20,7 @@ struct TwinCliArgs {
   std::string scene;               ///< --scene BASE
   std::int64_t particles = 800;
   double cycles = 30.0;
-  double dt_s = 2e-6;
+  std::string dt_s = "auto";       ///< --dt-s: seconds, or auto (the step rule, twin/scene.hpp)
   double max_vibration_s = 4.0;
   double settle_window_cycles = 6.0;
   double settle_tolerance = 1.0;

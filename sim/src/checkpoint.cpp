@@ -164,6 +164,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c) {
     w.put_vec(r.tangential_m);
     w.put_vec(r.rolling_n_m);
     w.put(r.adhesive);
+    w.put(r.jkr_sqrt_radius_m05);
   }
   w.put(fnv1a(w.buf()));
   detail::write_atomically(path, w.buf());
@@ -177,7 +178,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   }
   Reader r(std::string_view(data).substr(sizeof cMagic), where);
   const auto version = r.get<std::uint32_t>();
-  if (version != cCheckpointVersion && version != 1) {
+  if (version < 1 || version > cCheckpointVersion) {
     throw InputError(where, "checkpoint version " + std::to_string(version) + ", this build reads versions 1 to " +
                                 std::to_string(cCheckpointVersion));
   }
@@ -222,7 +223,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   }
   c.particles = copy_particles_exact(ids, types, radii, masses, pos, vel, omg, f, tq);
   const auto nc = r.get<std::uint64_t>();
-  r.need(nc * (8 + 8 + 4 + 48 + 1));
+  r.need(nc * (8 + 8 + 4 + 48 + 1 + (version >= 3 ? 8 : 0)));
   c.contacts.resize(nc);
   for (ContactRecord& k : c.contacts) {
     k.id_i = r.get<std::int64_t>();
@@ -231,6 +232,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     k.tangential_m = r.get_vec();
     k.rolling_n_m = r.get_vec();
     k.adhesive = r.get<std::uint8_t>();
+    if (version >= 3) k.jkr_sqrt_radius_m05 = r.get<double>();
   }
   if (r.pos() + sizeof cMagic + 8 != data.size()) throw InputError(where, "checkpoint has trailing bytes");
   return c;

@@ -48,8 +48,12 @@ struct Simulation::Impl {
   std::vector<detail::WallRuntime> walls;
   std::vector<Vec3> ref_pos;
   Vec3 wall_disp_at_build{};
+  /// Every wall moves with the container (or there is none): the lists are then checked in the
+  /// container's frame (step()), where a bed vibrated as a whole hardly moves.
+  bool walls_move_together = true;
   double skin = 0.0;
   detail::ForceStats stats;
+  double peak_overlap = 0.0;  ///< max of stats.max_overlap_ratio over every evaluation
   std::int64_t rebuilds = 0;
   double energy_budget = 0.0;
   AdhesionModel adhesion = AdhesionModel::none;
@@ -302,6 +306,7 @@ void Simulation::Impl::reorder() {
 
 void Simulation::Impl::compute_forces() {
   stats = kernel->compute(p, walls, cfg.gravity_m_s2, dt, cfg.threads);
+  peak_overlap = std::max(peak_overlap, stats.max_overlap_ratio);
   if (!(stats.max_overlap_ratio <= cfg.stability.max_overlap_ratio)) {
     fail("overlap/radius " + fmt_g(stats.max_overlap_ratio) + " exceeds the limit " + fmt_g(cfg.stability.max_overlap_ratio));
   }
@@ -366,6 +371,7 @@ Simulation::Simulation(EngineConfig inConfig, ParticleStore inParticles, bool in
                       s.p.total_mass() * g * 2.0 * s.p.max_radius() +
                       0.5 * s.p.total_mass() * 0.1 * 0.1;  // floor: 0.1 m/s, e.g. adhesion without gravity
   }
+  s.walls_move_together = std::all_of(s.cfg.walls.begin(), s.cfg.walls.end(), [](const WallSpec& w) { return w.moves; });
   s.update_walls(s.time);
   s.rebuild();
   if (!inForcesValid) s.compute_forces();
@@ -412,6 +418,17 @@ void Simulation::step(std::int64_t inSteps) {
     const auto t = std::as_const(s.p).torques();
     const auto im = s.p.inverse_masses();
     const auto ii = s.p.inverse_inertias();
+    // The lists stay valid while no particle has moved more than skin / 2 relative to every
+    // wall and to every other particle's frame. Where all walls move with the container, that is
+    // measured in the container's frame (x - c, c the walls' displacement since the build): a
+    // pair's distance changes by at most |d_i - c| + |d_j - c| and a particle's distance to a
+    // translated wall by |d_i - c|, so the bound holds for any c. A bed vibrated as a whole then
+    // rebuilds as often as at rest, not each time the container has moved a quarter skin
+    // (docs/performance.md "Lists in the container's frame"). Otherwise c = 0 and the walls'
+    // own displacement is added.
+    const double t_next = s.time0 + static_cast<double>(s.step + 1 - s.step0) * dt;
+    const Vec3 wall_moved = s.cfg.motion.displacement(t_next) - s.wall_disp_at_build;
+    const Vec3 frame = s.walls_move_together ? wall_moved : Vec3{};
     // First half kick and drift (Eq. 9-10).
     double maxd2 = 0.0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : maxd2)
@@ -419,12 +436,12 @@ void Simulation::step(std::int64_t inSteps) {
       vel[i] += (half * im[i]) * f[i];
       omg[i] += (half * ii[i]) * t[i];
       pos[i] += dt * vel[i];
-      maxd2 = std::max(maxd2, norm2(pos[i] - s.ref_pos[i]));
+      maxd2 = std::max(maxd2, norm2(pos[i] - s.ref_pos[i] - frame));
     }
     ++s.step;
-    s.time = s.time0 + static_cast<double>(s.step - s.step0) * dt;
+    s.time = t_next;
     s.update_walls(s.time);
-    const double wd = norm(s.cfg.motion.displacement(s.time) - s.wall_disp_at_build);
+    const double wd = s.walls_move_together ? 0.0 : norm(wall_moved);
     if (s.step % s.cfg.reorder_every_steps == 0) {
       s.reorder();
       s.rebuild();
@@ -458,6 +475,7 @@ std::int64_t Simulation::step_origin() const noexcept { return mImpl->step0; }
 const std::string& Simulation::dt_reason() const noexcept { return mImpl->dt_reason; }
 KineticEnergy Simulation::kinetic_energy() const { return mImpl->kinetic(); }
 double Simulation::max_overlap_ratio() const noexcept { return mImpl->stats.max_overlap_ratio; }
+double Simulation::peak_overlap_ratio() const noexcept { return mImpl->peak_overlap; }
 std::size_t Simulation::contact_count() const noexcept { return mImpl->stats.pair_contacts; }
 std::size_t Simulation::wall_contact_count() const noexcept { return mImpl->stats.wall_contacts; }
 const std::vector<PhysicsTerm>& Simulation::physics_terms() const noexcept { return mImpl->terms; }

@@ -385,6 +385,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
   rep.threads = sim->threads();
   rep.kinetic_energy_j = sim->kinetic_energy().total_j();
   rep.max_overlap_over_radius = sim->max_overlap_ratio();
+  rep.peak_overlap_over_radius = sim->peak_overlap_ratio();
   rep.particles_lost = sim->particles_lost();
   rep.memory_bytes = sim->memory_bytes();
   rep.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

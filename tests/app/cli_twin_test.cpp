@@ -89,7 +89,7 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   // The checkpoint is lost: a new run (other length) settles the bed again from its stored plan.
   fs::remove(dir.path / k["settled_bed"]["checkpoint"].get<std::string>());
   const auto resettle = run_cli({"twin", "run", "--db", file, "--experiment", "1", "--particles", "150", "--cycles", "9",
-                                 "--settle-window-cycles", "0", "--replicas", "1"});
+                                 "--settle-window-cycles", "0", "--replicas", "1", "--dt-s", "2e-6"});
   ASSERT_EQ(resettle.exit_code, 0) << resettle.err;
   EXPECT_NE(resettle.err.find("missing or changed; settling again"), std::string::npos) << resettle.err;
   EXPECT_TRUE(fs::exists(dir.path / k["settled_bed"]["checkpoint"].get<std::string>()));
@@ -185,6 +185,8 @@ TEST(CliTwin, BadInputNamesWhatIsMissingAndStoresNothing) {
   expect_flag_error({"--cycles", "4", "--settle-window-cycles", "3"}, "--cycles");
   expect_flag_error({"--settle-window-cycles", "2.5"}, "--settle-window-cycles");
   expect_flag_error({"--duration-s", "-3"}, "--duration-s");
+  expect_flag_error({"--dt-s", "fast"}, "--dt-s");  // seconds or auto
+  expect_flag_error({"--dt-s", "0"}, "--dt-s");
   {
     db::Connection conn = db::open_database(file);
     conn.exec("UPDATE experiments SET vibration_duration_s = 0 WHERE id = 1");

@@ -69,8 +69,10 @@ inline std::vector<std::string> small_twin_flags() {
   return {"--particles", "150", "--cycles", "1", "--settle-window-cycles", "0"};
 }
 /// The smallest twin that predicts: 8 cycles (~9 strobe readings, the fits need 7), one replica.
+/// The step is pinned (2e-6 s, the default before the step rule): these beds' short series were
+/// chosen to be fittable at it; the step rule's own test is tests/twin/scaling_rule_test.cpp.
 inline std::vector<std::string> small_predict_flags() {
-  return {"--particles", "150", "--cycles", "8", "--settle-window-cycles", "0", "--replicas", "1"};
+  return {"--particles", "150", "--cycles", "8", "--settle-window-cycles", "0", "--replicas", "1", "--dt-s", "2e-6"};
 }
 
 /// The 2 x 2 sweep "grid" of the twin lab (make_twin_lab) that the resume and kill tests run,

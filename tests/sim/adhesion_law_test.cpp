@@ -102,6 +102,32 @@ TEST(JkrAdhesion, ContactRadiusSolvesTheJkrRelation) {
   EXPECT_NEAR(jkr_contact_radius(1e-8, 1e-5, 1e9, 0.0), std::sqrt(1e-13), 1e-15 * std::sqrt(1e-13));
 }
 
+// The warm start (the contact's sqrt(a) of the last step, JkrAdhesion::State) reaches the cold
+// start's root from either side and from far off: g(u) is convex beyond the turning point, so
+// the first Newton step lands right of the root; a start at or left of the turning point falls
+// back to the cold start. Same 243 cases as above, five starts each, agreement to 1e-14.
+TEST(JkrAdhesion, WarmStartReachesTheColdStartsRoot) {
+  int checked = 0;
+  for (const double r : {1e-7, 1e-5, 1e-3}) {
+    for (const double y : {1e4, 1e7, 1e11}) {
+      for (const double w : {1e-6, 1e-2, 1.0}) {
+        const double xic = jkr_break_overlap(r, y, w);
+        const double uc = std::sqrt(std::cbrt(std::numbers::pi * w * r * r / (8.0 * y)));
+        for (const double q : {0.999, 0.9, 0.5, 0.0, -0.5, -3.0, -30.0, -1e3, -1e4}) {
+          const double xi = q * xic;
+          const double cold = jkr_contact_sqrt_radius(xi, r, y, w);
+          for (const double start : {0.5 * uc, 0.999 * cold, 1.0001 * cold, 1.5 * cold, 3.0 * cold}) {
+            const double warm = jkr_contact_sqrt_radius(xi, r, y, w, start);
+            EXPECT_NEAR(warm, cold, 1e-14 * cold) << "R* " << r << " Y* " << y << " w " << w << " xi " << xi << " start " << start;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 1215);
+}
+
 TEST(JkrAdhesion, ZeroLoadOverlapInEngine) {
   // Two spheres released touching: they pull in and settle where F_JKR = 0, a = a0.
   MaterialProps m = test::peer_material(0.3, 0.0, 0.0);

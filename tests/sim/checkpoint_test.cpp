@@ -67,8 +67,9 @@ std::map<std::int64_t, std::array<Vec3, 3>> state_by_id(const Simulation& s) {
 
 bool bitwise_equal(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof(Vec3)) == 0; }
 
-TEST(Checkpoint, RestartContinuesBitForBit) {
-  const SceneSpec scene = parse_scene(cScene, "ckpt.toml", ".");
+/// 2n steps in one go against n + checkpoint file + n, bitwise, for the scene `text`.
+void expect_restart_bitwise(const std::string& text) {
+  const SceneSpec scene = parse_scene(text, "ckpt.toml", ".");
   const std::int64_t n = 6000;  // 12 ms: the lowest particles have landed and collide
   BuiltScene b1 = build_scene(scene);
   BuiltScene b2 = build_scene(scene);
@@ -98,6 +99,18 @@ TEST(Checkpoint, RestartContinuesBitForBit) {
     for (int k = 0; k < 3; ++k) differ += bitwise_equal(s[static_cast<std::size_t>(k)], t[static_cast<std::size_t>(k)]) ? 0 : 1;
   }
   EXPECT_EQ(differ, 0u) << "of " << 3 * a.size() << " vectors differ after the restart";
+}
+
+TEST(Checkpoint, RestartContinuesBitForBit) { expect_restart_bitwise(cScene); }
+
+// JKR bonds carry their last contact radius (the Newton's warm start, checkpoint version 3): a
+// restart that started the Newton cold would differ in the last bits of the bonded forces.
+TEST(Checkpoint, RestartWithJkrBondsContinuesBitForBit) {
+  std::string text = cScene;
+  const std::string friction = "friction = 0.3\n";
+  text.insert(text.find(friction) + friction.size(), "surface_energy_j_m2 = 0.02\n");
+  text.insert(text.find("[contact]\n") + 10, "adhesion = \"jkr\"\n");
+  expect_restart_bitwise(text);
 }
 
 TEST(Checkpoint, RoundTripKeepsEverything) {

@@ -186,7 +186,7 @@ TEST(TwinScalingRule, SurfaceEnergyScalesWithModulusToTheTwoFifths) {
   const TwinBed bb = plan_twin_bed(lab_powder(), lab_container(), cLabFill_m, cPhi, o);
   EXPECT_DOUBLE_EQ(bb.youngs_modulus_real_pa, 70e9);
   const double t_r = sim::rayleigh_time(0.5 * cLabDiameter_m, 7980.0, bb.youngs_modulus_pa, 0.22);
-  EXPECT_NEAR(t_r, o.dt_s / 0.25, 1e-12 * o.dt_s / 0.25);
+  EXPECT_NEAR(t_r, bb.dt_s / 0.25, 1e-12 * bb.dt_s / 0.25);
   const double expected_base = 0.05 * std::pow(bb.youngs_modulus_pa / 70e9, 0.4);
   EXPECT_NEAR(bb.surface_energy_j_m2, expected_base, 1e-12 * expected_base);
   // A base scene with its own fixed step: the runs take that step, and the modulus is softened
@@ -199,6 +199,39 @@ TEST(TwinScalingRule, SurfaceEnergyScalesWithModulusToTheTwoFifths) {
 }
 
 // (f) Refusals name what does not fit (docs/twin.md "Refused with a message naming ...").
+// (f) The step rule (scene.hpp twin_step_rule_s): dt = cStepTravel r_min / v, v the fall from
+// the insertion's top (h = H_fill phi / 0.2) or 0.1 m/s, whichever is larger. With the modulus
+// softened to 0.25 t_R of r_min, Hertz gives the same impact overlap xi / r_min for the same
+// v dt / r_min, so the rule holds that group fixed for every powder: checked here for the lab's
+// 300 um powder (falling at 0.23 m/s) and a 30 um one (its twin 10x smaller: the 0.1 m/s floor),
+// against the Hertz peak overlap of two smallest particles meeting at v (timestep.hpp).
+TEST(TwinScalingRule, StepRuleKeepsTheImpactOverlapOfTheSmallestParticleFixed) {
+  db::Powder fine = lab_powder();
+  fine.psd_diameter_m = 30e-6;
+  std::vector<double> overlap_over_r;
+  for (const db::Powder& p : {lab_powder(), fine}) {
+    const TwinBed b = plan_twin_bed(p, lab_container(), cLabFill_m, cPhi, with_target(150));
+    const double fall = b.fill_height_m * cPhi / cInsertionSolidFraction;
+    const double v = std::max(std::sqrt(2.0 * 9.81 * fall), cStepRuleMinSpeed_m_s);
+    const double r_min = 0.5 * b.d_min_m;
+    SCOPED_TRACE(::testing::Message() << "d " << b.d_min_m << " dt " << b.dt_s << " v " << v);
+    EXPECT_NEAR(b.dt_s, cStepTravel * r_min / v, 1e-11 * b.dt_s);  // stored at 12 digits
+    EXPECT_TRUE(has_note(b, "step rule"));
+    const double t_r = sim::rayleigh_time(r_min, p.particle_density_kg_m3, b.youngs_modulus_pa, b.material.poisson_ratio);
+    EXPECT_NEAR(t_r, b.dt_s / 0.25, 1e-9 * t_r);
+    // Two smallest particles: R* = r/2, m* = m/2, Y* = Y / (2 (1 - nu^2)).
+    const double m = p.particle_density_kg_m3 * 4.0 / 3.0 * cPi * r_min * r_min * r_min;
+    const double nu = b.material.poisson_ratio;
+    overlap_over_r.push_back(sim::hertz_max_overlap(0.5 * m, 0.5 * r_min, b.youngs_modulus_pa / (2.0 * (1.0 - nu * nu)), v) / r_min);
+  }
+  ASSERT_EQ(overlap_over_r.size(), 2u);
+  EXPECT_NEAR(overlap_over_r[1], overlap_over_r[0], 1e-9 * overlap_over_r[0]);
+  // An explicit --dt-s (o.dt_s > 0) replaces the rule.
+  TwinOptions o = with_target(150);
+  o.dt_s = 1e-6;
+  EXPECT_DOUBLE_EQ(plan_twin_bed(lab_powder(), lab_container(), cLabFill_m, cPhi, o).dt_s, 1e-6);
+}
+
 TEST(TwinScalingRule, ContainerNarrowerThanTwentyRadiiIsRefused) {
   db::Container narrow = lab_container();
   narrow.inner_diameter_m = 2.5e-3;  // 16.7 radii of 300 um

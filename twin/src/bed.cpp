@@ -4,7 +4,12 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
 #include <filesystem>
+#include <thread>
+#include <variant>
 
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/db/simulations.hpp"
@@ -17,8 +22,18 @@ namespace rigtwin::twin {
 namespace fs = std::filesystem;
 using detail::cNaN;
 
-SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,
-                                    const db::Container& container, const TwinBed& bed, const TwinOptions& o) {
+namespace {
+
+/// A bed to settle: its scene text and content hash, and where its run writes.
+struct BedJob {
+  std::string text, hash;
+  fs::path out;
+};
+
+/// The stored bed of this plan, if its checkpoint is there with the recorded hash; else the
+/// job that settles it.
+std::variant<SettledBedHandle, BedJob> find_bed(db::Connection& conn, const TwinContext& ctx, const TwinBed& bed,
+                                                const TwinOptions& o) {
   SettledBedHandle h;
   h.bed = bed;
   const std::string text = scene_text(settle_scene(bed, o), ctx.base_dir);
@@ -35,20 +50,33 @@ SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx
     }
     spdlog::warn("settled bed {}: checkpoint {} is missing or changed; settling again", hash, file.string());
   }
-  const fs::path out = ctx.base_dir / "twin" / "beds" / hash;
+  return BedJob{text, hash, ctx.base_dir / "twin" / "beds" / hash};
+}
+
+/// The settle run itself: no database, so several run at once.
+sim::RunReport settle(const TwinContext& ctx, const db::Powder& powder, const db::Container& container,
+                      const TwinBed& bed, const BedJob& job) {
   spdlog::info("settling {} particles of '{}' in '{}' (scaled to {:.3f} mm) -> {}", bed.particle_count, powder.name,
-               container.name, bed.diameter_m * 1e3, out.string());
-  const sim::SceneSpec spec = sim::parse_scene(text, "settle.toml", ctx.base_dir);
-  const sim::RunReport rep = sim::run_scene(spec, sim::RunOptions{out, ctx.threads, {}});
-  const fs::path ckpt = out / "settled.ckpt";
-  db::SimulationRecord r = detail::run_record(db::SimulationKind::settle, hash, text, ctx, o, rep, bed, out);
+               container.name, bed.diameter_m * 1e3, job.out.string());
+  const sim::SceneSpec spec = sim::parse_scene(job.text, "settle.toml", ctx.base_dir);
+  return sim::run_scene(spec, sim::RunOptions{job.out, ctx.threads, {}});
+}
+
+/// Records the settle run and its bed in one transaction.
+SettledBedHandle record_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,
+                            const db::Container& container, const TwinBed& bed, const TwinOptions& o,
+                            const BedJob& job, const sim::RunReport& rep) {
+  SettledBedHandle h;
+  h.bed = bed;
+  const fs::path ckpt = job.out / "settled.ckpt";
+  db::SimulationRecord r = detail::run_record(db::SimulationKind::settle, job.hash, job.text, ctx, o, rep, bed, job.out);
   r.series_name = "bed " + bed.bed_key;  // settle runs: the shared bed's key (plan_shared_bed)
   r.powder_id = powder.id;
   r.container_id = container.id;
   r.results.push_back({"real_fill_height_m", bed.real_fill_height_m, "m"});
   r.results.push_back({"packing_before", bed.packing_before, ""});
   db::SettledBed b;
-  b.scene_hash = hash;
+  b.scene_hash = job.hash;
   b.powder_id = powder.id;
   b.container_id = container.id;
   b.checkpoint_path = detail::relative_path(ckpt, ctx.base_dir);
@@ -67,6 +95,65 @@ SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx
   spdlog::info("settled in {:.1f} s wall: {} particles, bulk (Eq. 8) {:.4f}", rep.wall_time_s, rep.particles,
                rep.measurements.bulk ? rep.measurements.bulk->packing_density : cNaN);
   return h;
+}
+
+}  // namespace
+
+SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,
+                                    const db::Container& container, const TwinBed& bed, const TwinOptions& o) {
+  auto found = find_bed(conn, ctx, bed, o);
+  if (auto* h = std::get_if<SettledBedHandle>(&found)) return *h;
+  const BedJob& job = std::get<BedJob>(found);
+  return record_bed(conn, ctx, powder, container, bed, o, job, settle(ctx, powder, container, bed, job));
+}
+
+std::vector<SettledBedHandle> ensure_settled_beds(db::Connection& conn, const TwinContext& ctx,
+                                                  const db::Powder& powder, const db::Container& container,
+                                                  const TwinBed& bed, const std::vector<TwinOptions>& options,
+                                                  int jobs) {
+  std::vector<std::variant<SettledBedHandle, BedJob>> found;
+  found.reserve(options.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < options.size(); ++k) {
+    found.push_back(find_bed(conn, ctx, bed, options[k]));
+    if (std::holds_alternative<BedJob>(found.back())) todo.push_back(k);
+  }
+  // The settles at once (threads, each its own DEM run); the database only before and after.
+  std::vector<std::optional<sim::RunReport>> reports(options.size());
+  std::vector<std::exception_ptr> errors(options.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t q = next++; q < todo.size(); q = next++) {
+      const std::size_t k = todo[q];
+      try {
+        reports[k] = settle(ctx, powder, container, bed, std::get<BedJob>(found[k]));
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  const int n = std::clamp(jobs, 1, static_cast<int>(std::max<std::size_t>(1, todo.size())));
+  if (n == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int j = 0; j < n; ++j) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
+  // Every finished settle is recorded before the first error is rethrown: no work is lost.
+  std::vector<SettledBedHandle> out;
+  std::exception_ptr first;
+  for (std::size_t k = 0; k < options.size(); ++k) {
+    if (auto* h = std::get_if<SettledBedHandle>(&found[k])) {
+      out.push_back(*h);
+    } else if (reports[k]) {
+      out.push_back(record_bed(conn, ctx, powder, container, bed, options[k], std::get<BedJob>(found[k]), *reports[k]));
+    } else if (!first) {
+      first = errors[k];
+    }
+  }
+  if (first) std::rethrow_exception(first);
+  return out;
 }
 
 TwinBed plan_shared_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,

@@ -79,12 +79,12 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
   // window; for the series drive, that every moving channel can be replayed).
   (void)vibrate_scene(plan, o, ctx.base_dir, "settled.ckpt", axes, q.traces);
   // One bed per replica (its own insertion seed), settled once and reused.
-  t.beds.reserve(static_cast<std::size_t>(o.replicas));
+  std::vector<TwinOptions> per_replica;
   for (int k = 0; k < o.replicas; ++k) {
-    TwinOptions ok = o;
-    ok.replica = k;
-    t.beds.push_back(ensure_settled_bed(conn, ctx, t.powder, t.container, plan, ok));
+    per_replica.push_back(o);
+    per_replica.back().replica = k;
   }
+  t.beds = ensure_settled_beds(conn, ctx, t.powder, t.container, plan, per_replica, req.jobs);
   std::vector<BatchRun> items;
   for (const SettledBedHandle& b : t.beds) items.push_back({&b, q});
   BatchOptions batch;

@@ -165,9 +165,9 @@ db::SimulationRecord simulate_run(const TwinContext& ctx, const SettledBedHandle
   series.push_back(std::move(strobe_bulk_u));
   for (auto& x : strobe_slab) series.push_back(std::move(x));
   r.series = std::move(series);
-  if (rep.max_overlap_over_radius > 0.1) {
+  if (rep.peak_overlap_over_radius > 0.1) {
     spdlog::warn("twin run: largest overlap {:.3f} r: the softened modulus is at its limit; use a smaller time step",
-                 rep.max_overlap_over_radius);
+                 rep.peak_overlap_over_radius);
   }
   return r;
 }

@@ -45,6 +45,7 @@ void add_run_results(const sim::RunReport& rep, std::vector<db::SimulationResult
   out.push_back({"steps", static_cast<double>(rep.steps), ""});
   out.push_back({"kinetic_energy_j", rep.kinetic_energy_j, "J"});
   out.push_back({"max_overlap_over_radius", rep.max_overlap_over_radius, ""});
+  out.push_back({"peak_overlap_over_radius", rep.peak_overlap_over_radius, ""});
   out.push_back({"particles_lost", static_cast<double>(rep.particles_lost), ""});
 }
 

@@ -21,6 +21,8 @@ namespace {
 constexpr const auto& cPositions_m = model::cPaperPositionHeights_m;  // A, B, C (Sec. 4.1)
 /// Rayleigh fraction the softened modulus is fitted to (0.25 t_R of the smallest particle).
 constexpr double cRayleighFraction = 0.25;
+/// Gravity as the twin's scenes give it (sim's default uniform field).
+constexpr double cG_m_s2 = 9.81;
 
 /// The DEM material of the powder: the base scene's first, else the catalogue's entry for the
 /// powder's material key (one record, sim/catalogue_material.hpp).
@@ -100,6 +102,11 @@ double twin_time_step_s(const TwinOptions& o) noexcept {
   return o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s;
 }
 
+double twin_step_rule_s(double d_min_m, double fall_height_m) noexcept {
+  const double v = std::max(std::sqrt(2.0 * cG_m_s2 * std::max(fall_height_m, 0.0)), cStepRuleMinSpeed_m_s);
+  return cStepTravel * 0.5 * d_min_m / v;
+}
+
 TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_height_m, double packing_before,
                       const TwinOptions& o) {
   TwinBed b;
@@ -166,8 +173,19 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
 
   const sim::MaterialProps m = material_for(p, o);
   b.youngs_modulus_real_pa = m.youngs_modulus_pa;
+  // The step asked for, else the step rule from the smallest particle and the fall from the top
+  // of the insertion (the bed at 20 % solids); stored to 12 digits as the scene stores it.
+  const double fall_m = b.fill_height_m * packing_before / cInsertionSolidFraction;
+  const double asked_s = twin_time_step_s(o);
+  b.dt_s = stored_value(asked_s > 0.0 ? asked_s : twin_step_rule_s(b.d_min_m, fall_m));
+  if (!(asked_s > 0.0)) {
+    b.notes.push_back(fmt::format("time step {:.3g} s by the step rule: the smallest particle ({:.1f} um) moves {:g} "
+                                  "of its radius per step at {:.3g} m/s (the fall from the insertion's top, {:.3f} mm)",
+                                  b.dt_s, b.d_min_m * 1e6, cStepTravel,
+                                  std::max(std::sqrt(2.0 * cG_m_s2 * fall_m), cStepRuleMinSpeed_m_s), fall_m * 1e3));
+  }
   // The modulus whose Rayleigh time of the smallest particle is dt / 0.25.
-  const double dt_s = twin_time_step_s(o);
+  const double dt_s = b.dt_s;
   const double y_fit = sim::youngs_modulus_for_rayleigh_time(dt_s / cRayleighFraction, 0.5 * b.d_min_m,
                                                              p.particle_density_kg_m3, m.poisson_ratio);
   b.youngs_modulus_pa = std::min(m.youngs_modulus_pa, y_fit);

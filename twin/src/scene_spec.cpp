@@ -37,7 +37,7 @@ sim::SceneSpec common_scene(const TwinBed& b, const TwinOptions& o, const std::s
   } else {
     s.contact.adhesion = sim::AdhesionModel::automatic;  // adhesion where the Bond number calls for it
   }
-  s.time_step.fixed_s = stored_value(twin_time_step_s(o));
+  s.time_step.fixed_s = stored_value(b.dt_s);
   s.container.diameter_m = stored_value(b.diameter_m);
   s.container.height_m = stored_value(b.height_m);
   s.measure.slab_heights_m = stored_values(b.slab_heights_m);
@@ -75,7 +75,7 @@ sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
   s.particles.count = b.particle_count;
   s.insertion.method = sim::InsertionSpec::Method::random;
   s.insertion.seed = replica_seed(o.seed, o.replica);
-  s.insertion.solid_fraction = 0.2;
+  s.insertion.solid_fraction = cInsertionSolidFraction;
   // Settled when the kinetic energy per particle is below 1e-6 of m g d of a mean particle.
   const double m_mean = b.particle_density_kg_m3 * std::numbers::pi / 6.0 * std::pow(b.d_mean_m, 3);
   const double ke_stop = 1e-6 * static_cast<double>(b.particle_count) * m_mean * 9.81 * b.d_mean_m;

@@ -116,7 +116,8 @@ struct RunReport {
   int threads = 1;
   std::vector<PhysicsTerm> physics;
   double kinetic_energy_j = 0.0;
-  double max_overlap_over_radius = 0.0;
+  double max_overlap_over_radius = 0.0;   ///< at the end of the run
+  double peak_overlap_over_radius = 0.0;  ///< the largest over the whole run (every step)
   std::size_t particles_lost = 0;
   std::size_t memory_bytes = 0;
   std::vector<StageReport> stages;

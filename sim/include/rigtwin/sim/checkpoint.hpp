@@ -8,11 +8,12 @@
 //   per particle (in the engine's current order): i64 id, u32 type, f64 radius, f64 mass,
 //     3 x f64 position, velocity, angular velocity, force, torque,
 //   u64 contact count, per contact: i64 id_i, i64 id_j, i32 wall, 3 x f64 tangential,
-//     3 x f64 rolling, u8 adhesive,
+//     3 x f64 rolling, u8 adhesive, f64 sqrt of the JKR contact radius (version 3),
 //   u64 FNV-1a checksum of everything before it.
 // Strings are u64 length + bytes. A reader rejects a wrong magic, version, byte order, checksum
 // or truncated file with InputError(path, what). Version 1 files (without the time origin) are
-// still read; their origin is taken as (time_s, step).
+// still read; their origin is taken as (time_s, step). Version 1 and 2 files have no JKR radius:
+// their bonded contacts restart the contact radius' Newton cold (the same force to 1e-15).
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -24,7 +25,7 @@
 
 namespace rigtwin::sim {
 
-inline constexpr std::uint32_t cCheckpointVersion = 2;
+inline constexpr std::uint32_t cCheckpointVersion = 3;
 
 struct Checkpoint {
   double time_s = 0.0;

@@ -17,6 +17,7 @@ struct ContactRecord {
   Vec3 tangential_m{};       ///< tangential spring displacement (m)
   Vec3 rolling_n_m{};        ///< EPSD rolling spring torque (N m)
   std::uint8_t adhesive = 0; ///< JKR contact alive (hysteresis state)
+  double jkr_sqrt_radius_m05 = 0.0;  ///< sqrt of the JKR contact radius at the last step (version 3)
 };
 
 }  // namespace rigtwin::sim

@@ -86,6 +86,9 @@ class Simulation {
   [[nodiscard]] KineticEnergy kinetic_energy() const;
   /// Largest overlap / smaller radius at the last force evaluation (particle pairs and walls).
   [[nodiscard]] double max_overlap_ratio() const noexcept;
+  /// Largest overlap / smaller radius over every force evaluation since construction (the
+  /// transient peak of an impact, which the last step's value does not show).
+  [[nodiscard]] double peak_overlap_ratio() const noexcept;
   /// Contacts (overlap > 0 or adhesive) at the last force evaluation: particle pairs, walls.
   [[nodiscard]] std::size_t contact_count() const noexcept;
   [[nodiscard]] std::size_t wall_contact_count() const noexcept;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/sqlite.hpp"
@@ -43,5 +44,14 @@ struct BedFill {
 [[nodiscard]] SettledBedHandle ensure_settled_bed(db::Connection& ioDb, const TwinContext& inCtx,
                                                   const db::Powder& inPowder, const db::Container& inContainer,
                                                   const TwinBed& inBed, const TwinOptions& inOptions);
+
+/// ensure_settled_bed for one plan under several options (a prediction's replicas, each its own
+/// insertion seed): the stored ones found first, the others settled `jobs` at a time in threads
+/// (the database is used only before and after), then recorded in order. Every settle that
+/// finished is recorded before the first failure is rethrown.
+[[nodiscard]] std::vector<SettledBedHandle> ensure_settled_beds(db::Connection& ioDb, const TwinContext& inCtx,
+                                                                const db::Powder& inPowder,
+                                                                const db::Container& inContainer, const TwinBed& inBed,
+                                                                const std::vector<TwinOptions>& inOptions, int inJobs);
 
 }  // namespace rigtwin::twin

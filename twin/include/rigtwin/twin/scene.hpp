@@ -33,7 +33,10 @@ struct TwinOptions {
   std::int64_t target_particles = 800;
   std::int64_t max_particles = 20000;
   double min_radii_across = 20.0;  ///< paper Sec. 4.1: inner diameter >= 20 particle radii
-  double dt_s = 2e-6;              ///< the twin's fixed time step; the modulus is softened to fit it
+  /// The twin's fixed time step; the modulus is softened to fit it. 0: the step rule
+  /// (twin_step_rule_s: the smallest particle, falling from the top of the insertion, moves
+  /// cStepTravel of its radius per step).
+  double dt_s = 0.0;
   /// The cap on the vibration, in periods of the lowest frequency (docs/twin.md "Converged,
   /// then extrapolated"): the twin vibrates until its stroboscopic Eq. 8 series has settled
   /// (settle_window_cycles, settle_tolerance) or until this many cycles.
@@ -82,6 +85,7 @@ struct TwinBed {
   double scale = 1.0;                    ///< twin length / real length
   double diameter_m = 0.0, height_m = 0.0, fill_height_m = 0.0;
   std::int64_t particle_count = 0;
+  double dt_s = 0.0;                     ///< the step its runs take (the modulus is softened for it)
   std::vector<double> slab_heights_m;    ///< 5, 14, 23 mm x scale (A, B, C)
   double slab_thickness_m = 0.0;
   double wall_margin_m = 0.0;
@@ -125,8 +129,28 @@ struct MeasuredTrace {
 /// powder and how to give it a PSD when it has none (a measured kind without a table).
 [[nodiscard]] model::SizeDistribution powder_distribution(const db::Powder& powder);
 
-/// The time step the twin's runs take: the base scene's fixed step where it gives one, else
-/// TwinOptions::dt_s. The modulus is softened for this step (plan_twin_bed), so the two agree.
+/// Random insertion fills the container to this solid fraction before the bed falls.
+constexpr double cInsertionSolidFraction = 0.2;
+/// The step rule's travel per step: the fraction of the smallest radius r_min that a particle at
+/// the reference speed moves in one step. With the modulus softened to 0.25 Rayleigh times of
+/// r_min, the impact overlap over r_min depends only on v dt / r_min (Hertz: xi / r ~
+/// (v dt / r)^(4/5)), so one fraction keeps the overlap the same for every powder. 0.09 is the
+/// twin's measured front (docs/performance.md "The twin's run time against its error"): 4e-6 s on
+/// the 30 um demo powder (v dt / r_min = 0.089), largest overlap 0.06-0.085 r in the settle and
+/// the vibration, its prediction within the replicas' scatter of 2e-6 s; 5e-6 s broke off in the
+/// settle at the 0.2 r overlap limit.
+constexpr double cStepTravel = 0.044;
+/// The reference speed's floor (m/s): the peak wall speed A 2 pi f of the paper's grid (up to
+/// 0.525 mm at 35 Hz: 0.115 m/s) is of this order, so a bed settled once also holds its vibration.
+constexpr double cStepRuleMinSpeed_m_s = 0.1;
+/// The step rule: dt = cStepTravel r_min / v, v = max(sqrt(2 g h_fall), cStepRuleMinSpeed_m_s),
+/// h_fall the top of the insertion (the bed at cInsertionSolidFraction). The fall speed scales
+/// with the bed, so the bed's own weight (its overlap at the floor) is covered with it.
+[[nodiscard]] double twin_step_rule_s(double d_min_m, double fall_height_m) noexcept;
+
+/// The time step asked for: the base scene's fixed step where it gives one, else
+/// TwinOptions::dt_s; 0 where neither does (plan_twin_bed then takes the step rule). The bed's
+/// own step is TwinBed::dt_s; the modulus is softened for it, so the two agree.
 [[nodiscard]] double twin_time_step_s(const TwinOptions& o) noexcept;
 
 /// Plans the scaled bed. Throws InputError naming what does not fit (a container narrower than

@@ -25,21 +25,28 @@ namespace rigtwin::sim::contact {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(inX) / 3u + 0x2A9F7893782DA1CEull);
 }
 
-/// JKR contact radius a (m) for overlap xi on the stable branch (a >= a at xi_c).
+/// sqrt(a) of the JKR contact radius a (m) for overlap xi on the stable branch (a >= a at xi_c).
 /// Newton on g(u) = u^4/R - c u - xi with u = sqrt(a) (xi = a^2/R - c sqrt(a), c = sqrt(2 pi w / Y)):
-/// a polynomial, so no square root per step, convex and increasing beyond the turning point, so
-/// from a start right of the root it converges monotonically. The start is the two limits joined:
-/// a = a_w at xi = 0 (a_w^3 = c^2 R^2) and a = a_H + a_w^{3/2} / (2 sqrt(a_H)) for xi >> a_w^2 / R
-/// (a_H = sqrt(R xi), Hertz), 5 % high to cover the seed's error. Four steps on average where the
-/// Newton in a from a_H + 2 a_w took six, each with a root and two divisions; the result agrees
-/// to 1e-15 (tests/sim/adhesion_law_test.cpp). The last step is taken once |step| <= 1e-8 u: its
-/// error is then the square of that.
-[[nodiscard]] inline double jkr_contact_radius(double inXi, double inR, double inY, double inW) noexcept {
+/// a polynomial, so no square root per step, convex and increasing beyond the turning point u_c
+/// (g'(u_c) = 0). From any start beyond u_c the first step lands right of the root (convexity) and
+/// the rest converge to it monotonically, so any such start is safe.
+/// Cold start (inUStart = 0): the two limits joined, a = a_w at xi = 0 (a_w^3 = c^2 R^2) and
+/// a = a_H + a_w^{3/2} / (2 sqrt(a_H)) for xi >> a_w^2 / R (a_H = sqrt(R xi), Hertz), 5 % high to
+/// cover the seed's error: four steps on average where the Newton in a from a_H + 2 a_w took six,
+/// each with a root and two divisions. Warm start: the contact's u of the last step (JkrAdhesion
+/// State), which the overlap has moved by a step's worth: two steps, and no root for the start.
+/// Either way the result agrees to 1e-15 (tests/sim/adhesion_law_test.cpp). The last step is taken
+/// once |step| <= 1e-8 u: its error is then the square of that.
+[[nodiscard]] inline double jkr_contact_sqrt_radius(double inXi, double inR, double inY, double inW,
+                                                    double inUStart = 0.0) noexcept {
   const double c = std::sqrt(2.0 * std::numbers::pi * inW / inY);
-  const double aw = cbrt_seed(c * c * inR * inR);
-  const double ah = std::sqrt(inR * std::max(inXi, 0.0));
-  double u = std::sqrt(1.05 * (ah + aw / (1.0 + 2.0 * std::sqrt(ah / aw))));
   const double inv_r = 1.0 / inR;
+  double u = inUStart;
+  if (!(4.0 * u * u * u * inv_r - c > 0.0)) {  // no start, or one at or left of the turning point
+    const double aw = cbrt_seed(c * c * inR * inR);
+    const double ah = std::sqrt(inR * std::max(inXi, 0.0));
+    u = std::sqrt(1.05 * (ah + aw / (1.0 + 2.0 * std::sqrt(ah / aw))));
+  }
   for (int k = 0; k < 60; ++k) {
     const double u2 = u * u;
     const double g = u2 * u2 * inv_r - c * u - inXi;
@@ -49,6 +56,12 @@ namespace rigtwin::sim::contact {
     u -= step;
     if (std::abs(step) <= 1e-8 * u) break;
   }
+  return u;
+}
+
+/// JKR contact radius a (m) for overlap xi (jkr_contact_sqrt_radius squared, from a cold start).
+[[nodiscard]] inline double jkr_contact_radius(double inXi, double inR, double inY, double inW) noexcept {
+  const double u = jkr_contact_sqrt_radius(inXi, inR, inY, inW);
   return u * u;
 }
 
@@ -70,12 +83,25 @@ struct JkrAdhesion {
     double w_j_m2 = 0.0;
   };
   struct State {
+    /// sqrt(a) of the last step while bonded (the Newton's warm start), else 0, so an unbonded
+    /// State is the default one and dropping it at a rebuild changes nothing.
+    double u_m05 = 0.0;
     std::uint8_t bonded = 0;
     [[nodiscard]] bool live() const noexcept { return bonded != 0; }
-    void reset() noexcept { bonded = 0; }
-    /// Checkpoints (contact_record.hpp): the hysteresis flag, so a bond in negative overlap survives.
-    void save(ContactRecord& ioR) const noexcept { ioR.adhesive = bonded; }
-    void load(const ContactRecord& inR) noexcept { bonded = inR.adhesive; }
+    void reset() noexcept {
+      bonded = 0;
+      u_m05 = 0.0;
+    }
+    /// Checkpoints (contact_record.hpp): the hysteresis flag, so a bond in negative overlap
+    /// survives, and the warm start, so a restart continues bit for bit.
+    void save(ContactRecord& ioR) const noexcept {
+      ioR.adhesive = bonded;
+      ioR.jkr_sqrt_radius_m05 = u_m05;
+    }
+    void load(const ContactRecord& inR) noexcept {
+      bonded = inR.adhesive;
+      u_m05 = inR.jkr_sqrt_radius_m05;
+    }
   };
   static Params make_params(const PairMaterial& inM) noexcept { return {inM.y_star_pa, inM.work_of_adhesion_j_m2}; }
   RIGTWIN_FORCE_INLINE static double range_m(const Params& inP, double inReff) noexcept {
@@ -86,11 +112,12 @@ struct JkrAdhesion {
     if (xi > 0.0) {
       ioS.bonded = 1;
     } else if (ioS.bonded == 0 || xi <= jkr_break_overlap(inG.r_eff_m, inP.y_star_pa, inP.w_j_m2)) {
-      ioS.bonded = 0;
+      ioS.reset();
       return {};
     }
     const double r = inG.r_eff_m;
-    const double a = jkr_contact_radius(xi, r, inP.y_star_pa, inP.w_j_m2);
+    ioS.u_m05 = jkr_contact_sqrt_radius(xi, r, inP.y_star_pa, inP.w_j_m2, ioS.u_m05);
+    const double a = ioS.u_m05 * ioS.u_m05;
     const double hertz = xi > 0.0 ? 4.0 / 3.0 * inP.y_star_pa * std::sqrt(r * xi) * xi : 0.0;
     const double fc = 1.5 * std::numbers::pi * inP.w_j_m2 * r;
     return {jkr_force(a, r, inP.y_star_pa, inP.w_j_m2) - hertz, 2.0 * fc, true};

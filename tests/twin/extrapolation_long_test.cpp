@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "rigtwin/twin/bed.hpp"
 #include "rigtwin/twin/prediction.hpp"
 #include "rigtwin/twin/run.hpp"
 #include "twin_lab.hpp"
@@ -19,7 +20,17 @@ TEST(TwinExtrapolationLong, FirstThirdPredictsTheLastThird) {
   TwinOptions o = test::small_options();
   o.cycles = 90.0;
   o.max_vibration_s = 10.0;
-  const TwinRunOutcome out = run_twin(lab.conn(), lab.context(), lab.bed(), o, test::lab_request('z', 0.3e-3, 40.0));
+  // The step this check was set up at (2e-6 s, before the step rule): there the first third's
+  // fit is identified (u 0.008). The rule's step for this 300 um bed (2.8e-5 s, a 200x softer
+  // modulus at the same relative overlap) gives a series whose first third fits with u ~0.1,
+  // which this test could not fail on.
+  o.dt_s = 2e-6;
+  const db::Powder powder = *db::find_powder(lab.conn(), "steel300");
+  const db::Container container = *db::find_container(lab.conn(), "c30");
+  const TwinBed plan = plan_shared_bed(lab.conn(), lab.context(), powder, container, o);
+  const SettledBedHandle bed = ensure_settled_bed(lab.conn(), lab.context(), powder, container, plan, o);
+  ASSERT_DOUBLE_EQ(bed.bed.dt_s, 2e-6);
+  const TwinRunOutcome out = run_twin(lab.conn(), lab.context(), bed, o, test::lab_request('z', 0.3e-3, 40.0));
   const auto [t, rho] = strobe_readings(out.record);
   ASSERT_GE(t.size(), 85u) << "one reading per cycle";
   const std::size_t third = t.size() / 3;

@@ -6,10 +6,13 @@
 #                                -DWORK=<folder> -P twin_size_smoke.cmake
 file(REMOVE_RECURSE ${WORK})
 # 800 is the twin's floor for the demo's 30 mm container (20 mean radii across: 806 particles); the
-# two sizes run at once, one replica each, 8 cycles at the coarsest stable step (5e-6 s fails in
-# the settle: overlap > 0.2 r), ~45 s of one core each.
+# two sizes run at once, one replica each, at a coarse step (5e-6 s fails in the settle: overlap
+# > 0.2 r), ~30 s of one core each. The stop rule with 3-cycle windows and a cap of 12: a replica
+# that settles is predicted by its plateau if no law is identified (8 cycles without the rule
+# left a 9-reading series without a law once session 9's engine changes moved the trajectories
+# by round-off, and the run exited 2).
 execute_process(COMMAND ${PYTHON} ${SCRIPT} --rigtwin ${EXE} --sizes 800,900 --replicas 1 --jobs 1
-                        --parallel-configs 2 --dt-s 4e-6 --cycles 8 --settle-window-cycles 0
+                        --parallel-configs 2 --dt-s 4e-6 --cycles 12 --settle-window-cycles 3
                         --front --front-configs "" --dir ${WORK}
                 OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

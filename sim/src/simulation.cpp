@@ -424,7 +424,7 @@ void Simulation::step(std::int64_t inSteps) {
     // pair's distance changes by at most |d_i - c| + |d_j - c| and a particle's distance to a
     // translated wall by |d_i - c|, so the bound holds for any c. A bed vibrated as a whole then
     // rebuilds as often as at rest, not each time the container has moved a quarter skin
-    // (docs/performance.md "Lists in the container's frame"). Otherwise c = 0 and the walls'
+    // (docs/performance.md "The twin's default prediction", change 3). Otherwise c = 0 and the walls'
     // own displacement is added.
     const double t_next = s.time0 + static_cast<double>(s.step + 1 - s.step0) * dt;
     const Vec3 wall_moved = s.cfg.motion.displacement(t_next) - s.wall_disp_at_build;

@@ -27,6 +27,7 @@ option(RIGTWIN_TEST_PCH "Precompiled headers for the test executables (cmake/Rig
 option(RIGTWIN_UNITY "Unity builds of the libraries and test executables (cmake/RigtwinWarnings.cmake)" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(RigtwinWarnings)
 include(RigtwinPch)
 
@@ -73,6 +74,9 @@ add_subdirectory(record)
 add_subdirectory(twin)
 add_subdirectory(report)
 add_subdirectory(app)
+
+# Installed layout, the CMake package and the .deb (cmake/RigtwinInstall.cmake, docs/install.md).
+include(RigtwinInstall)
 
 if(RIGTWIN_FUZZ)
   add_subdirectory(fuzz)

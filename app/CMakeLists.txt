@@ -11,8 +11,11 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJEC
 if(NOT RIGTWIN_GIT_COMMIT)
   set(RIGTWIN_GIT_COMMIT "unknown")
 endif()
+# RIGTWIN_DATA_DIR: the bundled data relative to the command (bin/ -> share/rigtwin), so an
+# installed or relocated tree finds its own examples before the source tree it was built from.
+file(RELATIVE_PATH RIGTWIN_BIN_TO_DATA ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/rigtwin)
 target_compile_definitions(rigtwin PRIVATE RIGTWIN_VERSION="${PROJECT_VERSION}" RIGTWIN_GIT_COMMIT="${RIGTWIN_GIT_COMMIT}"
-  RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RIGTWIN_BIN_TO_DATA="${RIGTWIN_BIN_TO_DATA}")
 rigtwin_target_defaults(rigtwin)
 set_target_properties(rigtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # One unity build of the command files (batches of 8): every cmd_*.cpp instantiates the same
@@ -20,3 +23,21 @@ set_target_properties(rigtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 # per file is most of the executable's build time (cmd_demo.cpp alone: 22 s, of which 18 s
 # optimisation and code generation of those templates, GCC 12 -ftime-report).
 set_target_properties(rigtwin PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+install(TARGETS rigtwin RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+
+# Man pages from --help (cmake/RigtwinMan.cmake), built with the command and installed under
+# share/man/man1 where help2man is there (scripts/install-deps.sh installs it).
+find_program(RIGTWIN_HELP2MAN help2man)
+if(RIGTWIN_HELP2MAN)
+  set(RIGTWIN_MAN_DIR ${PROJECT_BINARY_DIR}/man)
+  add_custom_command(OUTPUT ${RIGTWIN_MAN_DIR}/rigtwin.1
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:rigtwin> -DHELP2MAN=${RIGTWIN_HELP2MAN} -DOUT=${RIGTWIN_MAN_DIR}
+            -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/RigtwinMan.cmake
+    DEPENDS rigtwin ${PROJECT_SOURCE_DIR}/cmake/RigtwinMan.cmake
+    COMMENT "Man pages from rigtwin --help (help2man)")
+  add_custom_target(man ALL DEPENDS ${RIGTWIN_MAN_DIR}/rigtwin.1)
+  install(DIRECTORY ${RIGTWIN_MAN_DIR}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT runtime
+          FILES_MATCHING PATTERN "*.1")
+else()
+  message(STATUS "rigtwin: help2man not found, no man pages (apt-get install help2man)")
+endif()

@@ -4,6 +4,7 @@
   twin_size_study.py [--rigtwin build/rigtwin] [--experiment 5] [--sizes 800,1600,3200]
                      [--replicas 3] [--jobs 2] [--front] [--budget-s 2700] > docs/twin_size.json
   twin_size_study.py --report docs/twin_size.json    # the Markdown tables of docs/twin.md, docs/performance.md
+  twin_size_study.py --refit docs/twin_size.json     # the fits and the front again, from the runs
 
 Each configuration (particles N, dt, cycles cap, settle window) runs in a fresh lab database made
 by `rigtwin demo --no-twin` (embedded demo: iron 30 +- 6 um Gaussian powder; experiments 3, 5 and
@@ -16,6 +17,9 @@ and keeps the `prediction` object, the wall time and the CPU time of the process
 (os.wait4: user + system). The twin's container never drops below 20 mean particle radii, so a
 request below the floor (~806 particles for the demo's 30 mm container) is raised to it: the fit
 uses the particle count the twin reports, not the one requested.
+
+The value fitted is the prediction as stored: corrected to the real container (the wall-layer
+correction, docs/twin.md) where the twin applies it; size_fit_raw fits the twin's own reading.
 
 Size law. rho(N) = rho_inf + c N^(-1/3), weighted least squares with weights 1/u^2: the looser
 layers at the container's wall and at the free surface hold a share of the bed that scales as
@@ -46,7 +50,23 @@ import sys
 import tempfile
 import time
 
-DEFAULT = {"dt_s": 2e-6, "cycles": 30.0, "settle_window_cycles": 6.0}
+DEFAULT = {"dt_s": "auto", "cycles": 30.0, "settle_window_cycles": 6.0}
+# The step `--dt-s auto` takes on the demo powder (twin_step_rule_s: 0.044 r_min at the settle's
+# fall speed, 1.986e-6 s); used only to order and budget configurations by their cost.
+AUTO_DT_ESTIMATE_S = 2e-6
+
+
+def dt_value(dt):
+    """A configuration's step for cost estimates: seconds, or the rule's estimate for "auto"."""
+    return AUTO_DT_ESTIMATE_S if dt == "auto" else float(dt)
+
+
+def dt_text(dt):
+    return "auto" if dt == "auto" else f"{float(dt):g}"
+
+
+def parse_dt(text):
+    return "auto" if text == "auto" else float(text)
 
 
 def machine():
@@ -88,7 +108,7 @@ def timed(cmd, stdout_path, stderr_path):
 
 
 def run_config(args, cfg, workdir):
-    tag = f"n{cfg['particles']}_dt{cfg['dt_s']:g}_c{cfg['cycles']:g}_w{cfg['settle_window_cycles']:g}"
+    tag = f"n{cfg['particles']}_dt{dt_text(cfg['dt_s'])}_c{cfg['cycles']:g}_w{cfg['settle_window_cycles']:g}"
     d = os.path.join(workdir, tag)
     shutil.rmtree(d, ignore_errors=True)
     rc = subprocess.run([args.rigtwin, "demo", "--no-twin", "--dir", d],
@@ -98,7 +118,7 @@ def run_config(args, cfg, workdir):
     db = os.path.join(d, "rigtwin-demo.db")
     cmd = [args.rigtwin, "twin", "run", "--db", db, "--experiment", str(args.experiment),
            "--particles", str(cfg["particles"]), "--replicas", str(args.replicas), "--jobs", str(args.jobs),
-           "--dt-s", repr(cfg["dt_s"]), "--cycles", f"{cfg['cycles']:g}",
+           "--dt-s", cfg["dt_s"] if cfg["dt_s"] == "auto" else repr(cfg["dt_s"]), "--cycles", f"{cfg['cycles']:g}",
            "--settle-window-cycles", f"{cfg['settle_window_cycles']:g}", "--json"]
     if args.max_vibration_s is not None:
         cmd += ["--max-vibration-s", f"{args.max_vibration_s:g}"]
@@ -116,14 +136,22 @@ def run_config(args, cfg, workdir):
     pr = doc["prediction"]
     point.update({k: pr.get(k) for k in ("packing_density_bulk_eq8", "packing_density_bulk_eq8_u", "u_replicas",
                                          "u_extrapolation", "law", "converged", "particles", "replicas",
-                                         "extrapolated_to_s", "replica_values", "replica_u")})
+                                         "extrapolated_to_s", "replica_values", "replica_u",
+                                         "raw_packing_density_bulk_eq8", "correction", "container_correction",
+                                         "u_correction")})
+    point["replica_container_corrections"] = pr.get("replica_container_corrections")
+    # The twin's own reading before the container correction; its u has no correction part.
+    if point.get("raw_packing_density_bulk_eq8") is not None:
+        point["raw_packing_density_bulk_eq8_u"] = math.hypot(point["u_replicas"], point["u_extrapolation"])
     point["code_version"] = pr.get("code_version")
-    cycles, steps, final = [], [], []
+    cycles, steps, final, dts = [], [], [], []
     for r in doc.get("replica_runs", []):
         res = r.get("results", {})
+        dts.append(r.get("dt_s"))
         cycles.append(res.get("vibrated_cycles"))
         steps.append(res.get("steps"))
         final.append(res.get("packing_density_bulk_eq8"))
+    point["dt_s_used"] = dts[0] if dts else None
     point["replica_vibrated_cycles"] = cycles
     point["replica_steps"] = steps
     # The bed as measured at the end of each replica's vibration (not extrapolated): a size trend
@@ -183,17 +211,29 @@ def size_fit(points, key="packing_density_bulk_eq8"):
     return out
 
 
-def size_fit_replicas(points):
+def replica_corrected_values(p):
+    """Each replica's value corrected to the real container (its extrapolated raw value plus its
+    own container correction), or [] where the run stored no corrections."""
+    vals, corr = p.get("replica_values") or [], p.get("replica_container_corrections") or []
+    if len(vals) != len(corr) or any(c is None for c in corr):
+        return []
+    return [v + c for v, c in zip(vals, corr) if v is not None]
+
+
+def size_fit_replicas(points, corrected=False):
     """The same law by ordinary least squares over every replica's own prediction, u from the
     residual scatter (s^2 (X^T X)^-1): the replicas' spread weighs the sizes, not their stated u
-    (which one poorly identified law can inflate, see docs/twin.md)."""
+    (which one poorly identified law can inflate, and whose container-layer model part is the same
+    doubt at every size, see docs/twin.md). corrected: each replica's value plus its own container
+    correction (the value the twin stores), else the twin's raw reading."""
     xs, ys = [], []
     for p in points:
-        for v in p.get("replica_values") or []:
+        for v in (replica_corrected_values(p) if corrected else p.get("replica_values") or []):
             xs.append(p["particles"] ** (-1.0 / 3.0))
             ys.append(v)
-    out = {"law": "rho(N) = rho_inf + c * N^(-1/3)", "value": "replica_values", "weights": "equal",
-           "u_from": "residual scatter", "points": len(xs)}
+    out = {"law": "rho(N) = rho_inf + c * N^(-1/3)",
+           "value": "replica_values + replica_container_corrections" if corrected else "replica_values",
+           "weights": "equal", "u_from": "residual scatter", "points": len(xs)}
     if len(set(xs)) < 2 or len(xs) < 3:
         out["skipped"] = "fewer than two sizes or three replicas"
         return out
@@ -216,7 +256,8 @@ def pareto(points):
     for p in ok:
         e = abs(p["packing_density_bulk_eq8"] - ref["packing_density_bulk_eq8"])
         u = 0.0 if p is ref else math.hypot(p["packing_density_bulk_eq8_u"], ref["packing_density_bulk_eq8_u"])
-        rows.append({"particles": p["particles"], "dt_s": p["dt_s"], "cycles": p["cycles"],
+        rows.append({"particles": p["particles"], "dt_s": p["dt_s"], "dt_s_used": p.get("dt_s_used"),
+                     "cycles": p["cycles"],
                      "settle_window_cycles": p["settle_window_cycles"],
                      "packing_density_bulk_eq8": p["packing_density_bulk_eq8"],
                      "packing_density_bulk_eq8_u": p["packing_density_bulk_eq8_u"],
@@ -234,11 +275,29 @@ def pareto(points):
     rows.sort(key=lambda r: r["cpu_s"])
     default = [r for r in rows if r["default"]]
     return {"reference": "the run of most CPU seconds: " + (
-                f"{ref['particles']} particles, dt {ref['dt_s']:g} s, cycles {ref['cycles']:g}, "
+                f"{ref['particles']} particles, dt {dt_text(ref['dt_s'])} s, cycles {ref['cycles']:g}, "
                 f"window {ref['settle_window_cycles']:g}"),
             "error": "|rho - rho_ref|, u = both u in quadrature (independent replicas); resolved when > 2 u",
             "points": rows,
             "default_on_front": default[0]["on_front"] if default else None}
+
+
+def refit(doc):
+    """The size fits and the front of a document, from its runs (also `--refit FILE`)."""
+    sized = [p for p in doc["runs"] if p["role"] == "size"]
+    doc["size_fit"] = size_fit(sized)
+    # The twin's own reading before the container correction (the correction maps the wall layer
+    # of the twin's small container onto the real one, so most of the raw size trend should go).
+    doc["size_fit_raw"] = size_fit(sized, key="raw_packing_density_bulk_eq8")
+    # The same law fitted to the beds as measured at the end of the vibration (mean of the replicas
+    # ± sd / sqrt(K)): the size trend without the extrapolation to the experiment's duration.
+    doc["size_fit_final"] = size_fit(sized, key="final_packing_density_bulk_eq8")
+    # The fits twin/size_error.hpp takes its constants from (each replica a point, u from the
+    # residual scatter): the stored value's (corrected) and the raw reading's.
+    doc["size_fit_replicas"] = size_fit_replicas(sized)
+    doc["size_fit_replicas_corrected"] = size_fit_replicas(sized, corrected=True)
+    if any(p["role"] == "front" for p in doc["runs"]):
+        doc["front"] = pareto(doc["runs"])
 
 
 def report(path):
@@ -255,7 +314,7 @@ def report(path):
         fin = p.get("final_packing_density_bulk_eq8")
         finu = p.get("final_packing_density_bulk_eq8_u")
         vib = ", ".join(f"{c:.1f}" for c in p.get("replica_vibrated_cycles", []) if c is not None)
-        print(f"| {p['particles']} | {p['dt_s']:g} | {p['cycles']:g} | {p['settle_window_cycles']:g} | "
+        print(f"| {p['particles']} | {dt_text(p['dt_s'])} | {p['cycles']:g} | {p['settle_window_cycles']:g} | "
               f"{p['packing_density_bulk_eq8']:.4f} ± {p['packing_density_bulk_eq8_u']:.4f} | {p['u_replicas']:.4f} | "
               f"{p['u_extrapolation']:.4f} | " + (f"{fin:.4f} ± {finu:.4f}" if fin is not None and finu is not None else "—")
               + f" | {vib} | {p['law']} | {'yes' if p['converged'] else 'no'} | {p['cpu_s']:.0f} | {p['wall_s']:.0f} |")
@@ -265,13 +324,15 @@ def report(path):
         for e in fit["size_error"]:
             print(f"- N = {e['particles']}: e = {e['size_error']:+.4f} ± {e['size_error_u']:.4f}, "
                   f"fitted c N^-1/3 = {e['size_error_fitted']:+.4f} ± {e['size_error_fitted_u']:.4f}")
-    f3 = doc.get("size_fit_replicas", {})
-    if "rho_inf" in f3:
-        print(f"\nsize_fit_replicas: ρ_inf = {f3['rho_inf']:.4f} ± {f3['rho_inf_u']:.4f}, c = {f3['c']:.3f} ± {f3['c_u']:.3f} "
+    for name in ("size_fit_replicas", "size_fit_replicas_corrected"):
+        f3 = doc.get(name, {})
+        if "rho_inf" not in f3:
+            continue
+        print(f"\n{name}: ρ_inf = {f3['rho_inf']:.4f} ± {f3['rho_inf_u']:.4f}, c = {f3['c']:.3f} ± {f3['c_u']:.3f} "
               f"(residual sd {f3['residual_sd']:.4f}, {f3['dof']} dof)")
         for e in f3["size_error_fitted"]:
             print(f"- N = {e['particles']}: c N^-1/3 = {e['size_error_fitted']:+.4f} ± {e['size_error_fitted_u']:.4f}")
-    for key in ("size_fit_final",):
+    for key in ("size_fit_raw", "size_fit_final"):
         f2 = doc.get(key, {})
         if "rho_inf" in f2:
             print(f"\n{key}: ρ_inf = {f2['rho_inf']:.4f} ± {f2['rho_inf_u']:.4f}, c = {f2['c']:.3f} ± {f2['c_u']:.3f} "
@@ -283,7 +344,7 @@ def report(path):
         print("|---:|---:|---:|---:|---:|---:|:-:|---:|---:|:-:|")
         for r in fr["points"]:
             tag = " (reference)" if r["reference"] else (" (default)" if r["default"] else "")
-            print(f"| {r['particles']}{tag} | {r['dt_s']:g} | {r['cycles']:g} | {r['settle_window_cycles']:g} | "
+            print(f"| {r['particles']}{tag} | {dt_text(r['dt_s'])} | {r['cycles']:g} | {r['settle_window_cycles']:g} | "
                   f"{r['packing_density_bulk_eq8']:.4f} ± {r['packing_density_bulk_eq8_u']:.4f} | "
                   f"{r['abs_error_vs_reference']:.4f} ± {r['abs_error_vs_reference_u']:.4f} | "
                   f"{'yes' if r['error_resolved'] else 'no'} | {r['cpu_s']:.0f} | {r['wall_s']:.0f} | "
@@ -295,6 +356,24 @@ def main():
     if len(sys.argv) == 3 and sys.argv[1] == "--report":
         report(sys.argv[2])
         return 0
+    if len(sys.argv) == 3 and sys.argv[1] == "--refit":
+        # Recompute the fits and the front of a document (e.g. after the fits changed); points that
+        # lack their replicas' corrections take them from their kept run folder's twin.json.
+        with open(sys.argv[2]) as f:
+            doc = json.load(f)
+        for p in doc["runs"]:
+            if p.get("replica_container_corrections") is None and "command" in p:
+                argv = shlex.split(p["command"])
+                if "--db" in argv:
+                    twin_json = os.path.join(os.path.dirname(argv[argv.index("--db") + 1]), "twin.json")
+                    if os.path.exists(twin_json):
+                        with open(twin_json) as f:
+                            p["replica_container_corrections"] = json.load(f)["prediction"].get(
+                                "replica_container_corrections")
+        refit(doc)
+        json.dump(doc, sys.stdout, indent=1)
+        print()
+        return 0
     here = os.path.dirname(os.path.abspath(__file__))
     repo = os.path.dirname(here)
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -303,7 +382,7 @@ def main():
     ap.add_argument("--sizes", default="800,1600,3200", help="particle counts, comma separated")
     ap.add_argument("--replicas", type=int, default=3)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--dt-s", type=float, default=DEFAULT["dt_s"])
+    ap.add_argument("--dt-s", type=parse_dt, default=DEFAULT["dt_s"], help="seconds, or auto (the twin's step rule)")
     ap.add_argument("--cycles", type=float, default=DEFAULT["cycles"], help="cycles cap of the size runs")
     ap.add_argument("--settle-window-cycles", type=float, default=DEFAULT["settle_window_cycles"])
     ap.add_argument("--max-vibration-s", type=float, default=None)
@@ -336,10 +415,10 @@ def main():
             front = []
             for item in (x for x in args.front_configs.split(",") if x):
                 n, dt, cyc, win = item.split(":")
-                front.append({"dt_s": float(dt), "cycles": float(cyc), "settle_window_cycles": float(win),
+                front.append({"dt_s": parse_dt(dt), "cycles": float(cyc), "settle_window_cycles": float(win),
                               "particles": int(n), "role": "front"})
         else:
-            front = [dict(base, particles=n0, dt_s=float(x), role="front") for x in args.front_dt_s.split(",") if x]
+            front = [dict(base, particles=n0, dt_s=parse_dt(x), role="front") for x in args.front_dt_s.split(",") if x]
             front += [dict(base, particles=n0, cycles=float(x), role="front") for x in args.front_cycles.split(",") if x]
             front += [dict(base, particles=n0, settle_window_cycles=float(x), role="front")
                       for x in args.front_windows.split(",") if x]
@@ -348,7 +427,7 @@ def main():
         else:
             # Interleave by predicted cost (N / dt), the size runs keeping their order among themselves.
             plan = [plan[0]] + sorted(plan[1:] + front,
-                                      key=lambda c: c["particles"] / c["dt_s"] * (2 if c["role"] == "front" else 1))
+                                      key=lambda c: c["particles"] / dt_value(c["dt_s"]) * (2 if c["role"] == "front" else 1))
 
     workdir = args.dir or tempfile.mkdtemp(prefix="twin_size_")
     os.makedirs(workdir, exist_ok=True)
@@ -387,7 +466,7 @@ def main():
             vib = [c for c in first.get("replica_vibrated_cycles", []) if c]
             cyc = (cfg["cycles"] + 2.0) / (sum(vib) / len(vib)) if vib else cfg["cycles"] / first["cycles"]
             pred = (first["wall_s"] * (cfg["particles"] / first["particles_requested"])
-                    * (first["dt_s"] / cfg["dt_s"]) * cyc)
+                    * (dt_value(first["dt_s"]) / dt_value(cfg["dt_s"])) * cyc)
             elapsed = time.monotonic() - t_start
             if elapsed + pred > args.budget_s:
                 doc["skipped"].append(dict(cfg, role=role, predicted_wall_s=pred,
@@ -417,12 +496,7 @@ def main():
         for (cfg, role), point in zip(pending, points):
             point["role"] = role
             doc["runs"].append(point)
-    doc["size_fit"] = size_fit([p for p in doc["runs"] if p["role"] == "size"])
-    # The same law fitted to the beds as measured at the end of the vibration (mean of the replicas
-    # ± sd / sqrt(K)): the size trend without the extrapolation to the experiment's duration.
-    doc["size_fit_final"] = size_fit([p for p in doc["runs"] if p["role"] == "size"],
-                                     key="final_packing_density_bulk_eq8")
-    doc["size_fit_replicas"] = size_fit_replicas([p for p in doc["runs"] if p["role"] == "size"])
+    refit(doc)
     if args.front:
         doc["front"] = pareto(doc["runs"])
     doc["total_wall_s"] = time.monotonic() - t_start

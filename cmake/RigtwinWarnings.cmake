@@ -42,9 +42,18 @@ function(rigtwin_add_library name)
   endif()
   rigtwin_unity(rigtwin_${name} ${ARG_UNITY_BATCH})
   add_library(rigtwin::${name} ALIAS rigtwin_${name})
-  target_include_directories(rigtwin_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(rigtwin_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(rigtwin_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   rigtwin_target_defaults(rigtwin_${name})
+  # Installed as rigtwin::<name> (cmake/rigtwinConfig.cmake.in): the archive under lib/, the
+  # headers under include/rigtwin/<name>/, the target in the rigtwinTargets export set.
+  set_target_properties(rigtwin_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME rigtwin_${name})
+  install(TARGETS rigtwin_${name} EXPORT rigtwinTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          COMPONENT development)
+  set_property(GLOBAL APPEND PROPERTY RIGTWIN_LIBRARIES ${name})
 endfunction()
 
 # rigtwin_add_test(<name> LABELS ... SOURCES ... DEPS ... [UNITY_BATCH <n>]): one GoogleTest

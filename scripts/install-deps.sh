@@ -6,6 +6,8 @@ PKGS=(cmake ninja-build g++ pkg-config sqlite3
       libeigen3-dev libsqlite3-dev libboost-dev libspdlog-dev libfmt-dev
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev
+      help2man  # man pages from --help (cmake/RigtwinMan.cmake)
+      dpkg-dev  # dpkg-shlibdeps: the .deb's Depends (cmake/RigtwinInstall.cmake)
       e2fsprogs mount)  # mkfs.ext4 and loop mounts: the read-only file system fault tests
 if [[ "${RIGTWIN_EXTRA_PKGS:-}" != "" ]]; then read -r -a extra <<<"$RIGTWIN_EXTRA_PKGS"; PKGS+=("${extra[@]}"); fi
 missing=()

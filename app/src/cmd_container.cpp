@@ -83,7 +83,7 @@ void add_container_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("container", "containers for packing experiments (Eq. 8's D)");
   cmd->require_subcommand(1);
   CLI::App* add = cmd->add_subcommand("add", "add a container");
-  add->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(add, a->db, "SQLite file");
   add->add_option("--name", a->name, "unique name");
   add->add_option("--diameter-mm", a->diameter_mm, "inner diameter D (mm)");
   add->add_option("--height-mm", a->height_mm, "inner height (mm)");
@@ -92,7 +92,7 @@ void add_container_command(CLI::App& root) {
   add->add_flag("--json", a->json, "print JSON");
   add->callback([a] { run_add(*a); });
   CLI::App* list = cmd->add_subcommand("list", "list containers");
-  list->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(list, a->db, "SQLite file");
   list->add_flag("--json", a->json, "print JSON");
   list->callback([a] { run_list(*a); });
 }

@@ -160,7 +160,7 @@ void add_daq_command(CLI::App& root) {
   rec->add_option("--source", args->source, "source URI, e.g. serial:/dev/ttyUSB0?baud=115200, tcp:HOST:PORT, "
                                             "replay:FILE?speed=max, virtual:?fx=30 (docs/daq-format.md)")
       ->required();
-  rec->add_option("--db", args->db, "project SQLite file (created if missing)")->capture_default_str();
+  add_db_option(rec, args->db, "project SQLite file (created if missing)");
   rec->add_option("--experiment", args->experiment, "experiment id this run belongs to");
   rec->add_option("--duration-s", args->duration_s, "stop after this much stream time (s)");
   rec->add_option("--log-out", args->log_out, "also write the samples to this CSV log");
@@ -173,7 +173,7 @@ void add_daq_command(CLI::App& root) {
   rec->callback([args] { run_record(*args); });
 
   auto* runs = daq->add_subcommand("runs", "list the sensor runs in the SQLite file");
-  runs->add_option("--db", args->db, "project SQLite file")->capture_default_str();
+  add_db_option(runs, args->db, "project SQLite file");
   runs->add_flag("--json", args->json, "print JSON");
   runs->callback([args] { run_list(*args); });
 

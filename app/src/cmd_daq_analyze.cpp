@@ -306,7 +306,7 @@ void add_daq_analyze_subcommand(CLI::App& daq) {
   auto* cmd = daq.add_subcommand(
       "analyze", "per-channel amplitude, frequency, phase and offset (IEEE 1057 sine fit) with uncertainties");
   cmd->add_option("--log", a->log, "CSV log (docs/daq-format.md)");
-  cmd->add_option("--db", a->db, "project SQLite file, with --run")->capture_default_str();
+  add_db_option(cmd, a->db, "project SQLite file, with --run");
   cmd->add_option("--run", a->run, "sensor run id in --db (see `rigtwin daq runs`)");
   cmd->add_option("--channels", a->channels, "comma-separated channels, e.g. top.x,top.y (default: all)");
   cmd->add_option("--window-s", a->window_s, "also track the fit over consecutive windows of this length (s)");

@@ -275,8 +275,8 @@ void run_demo(const DemoArgs& a) {
   text << fmt::format("2. Database {}: rig '{}' (the paper's, with the demo's eccentric calibration), powder '{}', "
                       "container '{}'\n", db_file.string(), demo::cRig, demo::cPowder,
                       demo::cContainer);
-  text << fmt::format("3. Experiments: {} demo readings, {} added now ({} already there)\n", readings.size(), added,
-                      readings.size() - static_cast<std::size_t>(added));
+  text << fmt::format("3. Experiments: {} demo readings from {}, {} added now ({} already there)\n", readings.size(),
+                      (examples / demo::cReadings).string(), added, readings.size() - static_cast<std::size_t>(added));
 
   // 4. Sensor runs: the virtual rig at three of the experiments' settings, and the bundled log.
   std::vector<DemoPlan> plan;
@@ -378,6 +378,7 @@ void run_demo(const DemoArgs& a) {
                       db_file.string(), db_file.string(), db_file.string(), (fs::path(a.dir) / "twin").string());
   out["twin_dir"] = (fs::path(a.dir) / "twin").string();
   out["db"] = db_file.string();
+  out["examples_dir"] = examples.string();
   out["experiments_added"] = added;
   out["runs_recorded"] = recorded;
   if (a.json) {
@@ -394,7 +395,7 @@ void add_demo_command(CLI::App& root) {
   auto* cmd = root.add_subcommand("demo", "The main job on embedded defaults: motor model, Eq. 8 experiments, "
                                           "virtual-rig and replayed sensor runs, vibration analysis, in one SQLite file");
   cmd->add_option("--dir", args->dir, "folder for the demo database (created)")->capture_default_str();
-  cmd->add_option("--examples", args->examples, "folder with experiments/ and logs/ (default: ./examples or the source tree's)");
+  cmd->add_option("--examples", args->examples, "folder with experiments/ and logs/ (default: ./examples, else the installed share/rigtwin/examples, else the source tree's)");
   cmd->add_option("--record-s", args->record_s, "length of each virtual-rig recording (s)")->capture_default_str()
       ->check(CLI::Range(0.5, 60.0));
   cmd->add_flag("--json", args->json, "print a JSON summary");

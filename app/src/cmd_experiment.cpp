@@ -252,7 +252,7 @@ void add_experiment_command(CLI::App& root) {
   cmd->require_subcommand(1);
 
   CLI::App* add = cmd->add_subcommand("add", "record an experiment; computes and stores its Eq. 8 densities");
-  add->add_option("--db", a->db, "SQLite file (created if missing)")->capture_default_str();
+  add_db_option(add, a->db, "SQLite file (created if missing)");
   add->add_option("--rig", a->rig, "rig name or id (the paper's rig is seeded on first use)")->capture_default_str();
   add->add_option("--powder", a->powder, "powder name or id");
   add->add_option("--container", a->container, "container name or id");
@@ -276,18 +276,18 @@ void add_experiment_command(CLI::App& root) {
   add->callback([a] { run_add(*a); });
 
   CLI::App* list = cmd->add_subcommand("list", "list experiments with their densities");
-  list->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(list, a->db, "SQLite file");
   list->add_flag("--json", a->json, "print JSON");
   list->callback([a] { run_list(*a); });
 
   CLI::App* show = cmd->add_subcommand("show", "one experiment with its Eq. 8 densities +- uncertainty");
   show->add_option("ID", a->id, "experiment id");
-  show->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(show, a->db, "SQLite file");
   show->add_flag("--json", a->json, "print JSON");
   show->callback([a] { run_show(*a); });
 
   CLI::App* exp = cmd->add_subcommand("export", "write experiments as CSV (one row per phase, SI units)");
-  exp->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(exp, a->db, "SQLite file");
   exp->add_option("--id", a->ids, "only these experiment ids (repeatable)");
   exp->add_option("--out", a->out, "CSV file (default: stdout)");
   exp->callback([a] { run_export(*a); });

@@ -63,7 +63,8 @@ void export_vtk(const ExportArgs& a) {
   std::error_code ec;
   if (!r.output_dir.empty() && fs::is_directory(from, ec)) {
     for (const auto& e : fs::directory_iterator(from))
-      if (e.path().extension() == ".vtk") files.push_back(e.path());
+      // XML frames with their ParaView collections (.vtp, .pvd) or legacy files (.vtk).
+      if (const auto x = e.path().extension(); x == ".vtk" || x == ".vtp" || x == ".pvd") files.push_back(e.path());
   }
   if (files.empty()) {
     throw InputError("--simulation", fmt::format("simulation {} has no VTK files in {}; rerun its scene: rigtwin export "
@@ -87,7 +88,7 @@ void add_export_command(CLI::App& root) {
   auto* cmd = root.add_subcommand("export", "CSV of stored tables and series, scene text and VTK of simulations");
   cmd->require_subcommand(1);
   auto common = [&](CLI::App* c, const char* out_help) {
-    c->add_option("--db", a->db, "project SQLite file")->capture_default_str();
+    add_db_option(c, a->db, "project SQLite file");
     c->add_option("--out", a->out, out_help);
   };
   auto* exps = cmd->add_subcommand("experiments", "experiments, one row per phase, with their Eq. 8 densities");

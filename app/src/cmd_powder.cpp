@@ -153,7 +153,7 @@ void add_powder_command(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand("powder", "powders: material and particle size distribution");
   cmd->require_subcommand(1);
   CLI::App* add = cmd->add_subcommand("add", "add a powder");
-  add->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(add, a->db, "SQLite file");
   add->add_option("--name", a->name, "unique name");
   add->add_option("--material", a->material, "material catalogue key (316L, iron, ...)");
   add->add_option("--particle-density-kg-m3", a->particle_density_kg_m3,
@@ -173,7 +173,7 @@ void add_powder_command(CLI::App& root) {
   add->add_flag("--json", a->json, "print JSON");
   add->callback([a] { run_add(*a); });
   CLI::App* list = cmd->add_subcommand("list", "list powders");
-  list->add_option("--db", a->db, "SQLite file")->capture_default_str();
+  add_db_option(list, a->db, "SQLite file");
   list->add_flag("--json", a->json, "print JSON");
   list->callback([a] { run_list(*a); });
 }

@@ -60,7 +60,7 @@ void add_report_command(CLI::App& root) {
   auto a = std::make_shared<ReportArgs>();
   auto* cmd = root.add_subcommand("report", "self-contained HTML report: experiments and twin side by side "
                                             "(the paper's Fig. 7-9, traces, PSD, tables)");
-  cmd->add_option("--db", a->db, "project SQLite file")->capture_default_str();
+  add_db_option(cmd, a->db, "project SQLite file");
   cmd->add_option("--experiments", a->experiments, "only these experiment ids, comma-separated");
   cmd->add_option("--series", a->series, "a sweep's name: its runs as the lines, with its bed's experiments");
   cmd->add_option("--out", a->out, "HTML file to write")->capture_default_str();

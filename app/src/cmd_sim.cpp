@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/build.hpp"
 #include "rigtwin/sim/scene.hpp"
+#include "twin_cli.hpp"
 
 namespace rigtwin::app {
 namespace {
@@ -138,6 +140,20 @@ void run(const SimArgs& a) {
     if (t != std::floor(t) || t > 1024) throw InputError("--threads", "expected a whole number 1..1024, got " + a.threads);
     opts.threads = static_cast<int>(t);
   }
+  // Progress on stderr with the time left, as sweeps and twin runs show it: the fraction of the
+  // stages' planned simulated time (each stage's max_time_s; one that ends early makes it jump).
+  ProgressLine line(fmt::format("sim '{}'", scene.name));
+  double planned_s = 0.0;
+  for (const auto& st : scene.stages) planned_s += st.max_time_s;
+  const auto wall0 = std::chrono::steady_clock::now();
+  opts.on_check = [&](const sim::Simulation& s, const sim::StageCheck& c) {
+    double before_s = 0.0;
+    for (std::size_t j = 0; j < c.stage_index; ++j) before_s += scene.stages[j].max_time_s;
+    const double done_s = before_s + static_cast<double>(c.steps_done) * s.dt_s();
+    const double fraction = planned_s > 0.0 ? std::min(1.0, done_s / planned_s) : 0.0;
+    line.update(fraction, std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
+                fmt::format("stage {}/{} '{}'", c.stage_index + 1, scene.stages.size(), c.stage->name));
+  };
   const sim::RunReport r = sim::run_scene(scene, opts);
   if (a.json) {
     print_json(report_json(r));

@@ -161,7 +161,7 @@ void add_sweep_command(CLI::App& root) {
   auto a = std::make_shared<SweepArgs>();
   auto* cmd = root.add_subcommand("sweep", "twin runs over an amplitude x frequency grid (the paper's Fig. 7/8), "
                                            "parallel and resumable; each point a stored simulation");
-  cmd->add_option("--db", a->db, "project SQLite file")->capture_default_str();
+  add_db_option(cmd, a->db, "project SQLite file");
   cmd->add_option("--powder", a->powder, "powder name or id")->required();
   cmd->add_option("--container", a->container, "container name or id")->required();
   cmd->add_option("--amplitudes-mm", a->amplitudes_mm, "amplitudes A (mm), e.g. 0.3,0.5")->required();

@@ -122,7 +122,7 @@ void add_twin_command(CLI::App& root) {
   cmd->require_subcommand(1);
   auto* run = cmd->add_subcommand("run", "twin of one experiment: settle (once per powder and container), vibrate "
                                          "with the measured A, f, phi, store beside the experiment");
-  run->add_option("--db", a->db, "project SQLite file")->capture_default_str();
+  add_db_option(run, a->db, "project SQLite file");
   run->add_option("--experiment", a->experiment, "experiment id")->required();
   run->add_option("--threads", a->threads, "OpenMP threads of each DEM run")->capture_default_str()->check(CLI::Range(1, 256));
   run->add_option("--replicas", a->replicas, "independent beds (insertion seeds); the prediction is their mean ± "
@@ -136,7 +136,7 @@ void add_twin_command(CLI::App& root) {
   run->add_flag("--json", a->json, "print JSON (keys carry units)");
   run->callback([a] { run_twin_command(*a); });
   auto* list = cmd->add_subcommand("list", "stored simulations (twins, sweep points, settled beds)");
-  list->add_option("--db", a->db, "project SQLite file")->capture_default_str();
+  add_db_option(list, a->db, "project SQLite file");
   list->add_option("--experiment", a->experiment, "only those of this experiment");
   list->add_option("--kind", a->kind, "settle|twin|sweep");
   list->add_option("--series", a->series, "only this sweep");

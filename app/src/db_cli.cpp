@@ -3,6 +3,9 @@
 
 #include <sqlite3.h>
 
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/model/error.hpp"
 
@@ -21,6 +24,16 @@ db::Connection open_as_flag(const std::string& file, db::OpenMode mode, int busy
 }
 
 }  // namespace
+
+CLI::Option* add_db_option(CLI::App* cmd, std::string& file, const std::string& help) {
+  // A lab that works in one database sets RIGTWIN_DB once; a --db given still wins. The default is
+  // read here rather than by CLI11's envname: several subcommands share one argument struct, and
+  // CLI11 would write the variable into every one of their options, over a --db already parsed.
+  if (const char* env = std::getenv(cDbEnvVar); env != nullptr && *env != '\0') file = env;
+  return cmd->add_option("--db", file, help + " (default: $" + cDbEnvVar + ", else " + cDefaultDbFile + ")")
+      ->type_name("FILE")
+      ->capture_default_str();
+}
 
 db::Connection open_db_for_write(const std::string& file, int busy_timeout_ms) {
   return open_as_flag(file, db::OpenMode::read_write_create, busy_timeout_ms);

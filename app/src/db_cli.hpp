@@ -9,12 +9,22 @@
 
 #include "rigtwin/db/sqlite.hpp"
 
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
 namespace rigtwin::app {
 
 inline constexpr const char* cDefaultDbFile = "rigtwin.db";
+/// The environment variable that replaces cDefaultDbFile as every command's --db default.
+inline constexpr const char* cDbEnvVar = "RIGTWIN_DB";
 
 /// Creates the file if missing and migrates it (add, record).
 /// `busy_timeout_ms`: how long to wait for another process's write lock before giving up.
+/// `--db FILE` on `cmd`: the project's SQLite file, default $RIGTWIN_DB, else cDefaultDbFile.
+CLI::Option* add_db_option(CLI::App* cmd, std::string& file, const std::string& help);
+
 [[nodiscard]] db::Connection open_db_for_write(const std::string& file, int busy_timeout_ms = 5000);
 /// The file must exist; opened writable when possible (so an old schema is migrated), else
 /// read-only (list, show, export on a write-protected file).

@@ -20,14 +20,24 @@ std::string demo_note(const std::string& label) { return "demo:" + label; }
 
 fs::path find_examples(const std::string& given) {
   std::vector<fs::path> candidates;
-  if (!given.empty()) candidates.emplace_back(given);
-  candidates.emplace_back("examples");
-  candidates.emplace_back(fs::path(RIGTWIN_SOURCE_DIR) / "examples");
-  for (const auto& c : candidates) {
-    if (fs::exists(c / cReadings)) return c;
+  if (!given.empty()) {
+    // Asked for by name: that folder or an error naming it, never another one silently.
+    if (fs::exists(fs::path(given) / cReadings)) return given;
+    throw InputError("--examples", fmt::format("{} holds no {}", given, cReadings));
   }
-  throw InputError("--examples", fmt::format("cannot find {} under ./examples or {}/examples; pass --examples DIR",
-                                             cReadings, RIGTWIN_SOURCE_DIR));
+  candidates.emplace_back("examples");
+  // Beside the command: bin/../share/rigtwin/examples of an installed or copied tree, before the
+  // source tree it was built from (which another machine does not have).
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back((self.parent_path() / RIGTWIN_BIN_TO_DATA / "examples").lexically_normal());
+  candidates.emplace_back(fs::path(RIGTWIN_SOURCE_DIR) / "examples");
+  std::string tried;
+  for (const auto& c : candidates) {
+    if (fs::exists(c / cReadings, ec)) return c;
+    tried += (tried.empty() ? "" : ", ") + c.string();
+  }
+  throw InputError("--examples", fmt::format("cannot find {} under {}; pass --examples DIR", cReadings, tried));
 }
 
 

@@ -23,8 +23,9 @@ inline constexpr const char* cBundledLog = "logs/virtual-30hz.csv";
 /// 7.5 um per unit (40 -> 0.30 mm, 70 -> 0.525 mm).
 [[nodiscard]] constexpr double amplitude_m(double setting) noexcept { return setting * 0.75e-5; }
 
-/// The folder holding experiments/ and logs/: `given`, ./examples or the source tree's.
-/// Throws InputError("--examples", ...) when none holds the readings.
+/// The folder holding experiments/ and logs/: `given` (only that one), else the first of
+/// ./examples, the installed share/rigtwin/examples beside the command, the source tree's.
+/// Throws InputError("--examples", ...) naming the folders tried when none holds the readings.
 [[nodiscard]] std::filesystem::path find_examples(const std::string& given);
 
 struct Reading {

@@ -7,12 +7,15 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "version.hpp"
 #include "rigtwin/model/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App root{"rigtwin — digital twin and DAQ for a three-axis powder-vibration rig\n"
                 "(Yang et al., Materials 13, 4716 (2020)). Results on stdout, diagnostics on stderr."};
-  root.set_version_flag("--version", std::string("rigtwin ") + RIGTWIN_VERSION);
+  // The version and the commit it was built from (the code_version every stored run carries);
+  // needs no database.
+  root.set_version_flag("--version", "rigtwin " + rigtwin::app::code_version());
   root.require_subcommand(1);
   std::string log_level = "info";
   bool quiet = false;

@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 6> cMigrations = {
+constexpr std::array<std::string_view, 7> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -266,6 +266,15 @@ CREATE TABLE twin_prediction_replicas (
   fit_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(fit_json)),
   PRIMARY KEY (prediction_id, replica)
 );
+)sql",
+    // 6 -> 7: the prediction's finite-size error (issue 14 "Error bars from replicas and size"):
+    // the bias the size study measured for a bed of its particle count (rho(N) - rho_inf, the
+    // value's own kind: corrected or raw), its u, and the u it adds to the prediction's u. NULL on
+    // rows written before: their size error was not estimated.
+    R"sql(
+ALTER TABLE twin_predictions ADD COLUMN size_error REAL;
+ALTER TABLE twin_predictions ADD COLUMN size_error_u REAL CHECK (size_error_u >= 0);
+ALTER TABLE twin_predictions ADD COLUMN u_size REAL CHECK (u_size >= 0);
 )sql",
 };
 

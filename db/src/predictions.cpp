@@ -36,6 +36,8 @@ void validate(Connection& db, const PredictionRecord& r) {
                                          std::to_string(r.replica_rows.size()));
   }
   if (r.particles < 0) throw InputError("particles", "must be >= 0");
+  if (std::isfinite(r.size_error_u)) detail::require_non_negative(r.size_error_u, "size_error_u");
+  if (std::isfinite(r.u_size)) detail::require_non_negative(r.u_size, "u_size");
   require_id(db, "experiments", r.experiment_id, "experiment_id");
   require_json(db, r.detail_json, "detail_json");
   for (std::size_t i = 0; i < r.replica_rows.size(); ++i) {
@@ -71,8 +73,8 @@ std::vector<PredictionReplica> replicas_of(Connection& db, std::int64_t id) {
 
 constexpr const char* cPredictionSelect =
     "SELECT id, experiment_id, content_hash, code_version, created_at, quantity, extrapolated_to_s, value, u, "
-    "u_replicas, u_extrapolation, raw_value, correction, law, replicas, particles, converged, detail_json "
-    "FROM twin_predictions";
+    "u_replicas, u_extrapolation, raw_value, correction, law, replicas, particles, converged, detail_json, "
+    "size_error, size_error_u, u_size FROM twin_predictions";
 
 PredictionRecord read_prediction_row(Connection& db, Statement& st) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -95,6 +97,9 @@ PredictionRecord read_prediction_row(Connection& db, Statement& st) {
   r.particles = st.column_int64(15);
   r.converged = st.column_int64(16) != 0;
   r.detail_json = st.column_text(17);
+  r.size_error = st.column_optional_double(18).value_or(nan);
+  r.size_error_u = st.column_optional_double(19).value_or(nan);
+  r.u_size = st.column_optional_double(20).value_or(nan);
   r.replica_rows = replicas_of(db, r.id);
   return r;
 }
@@ -108,7 +113,8 @@ std::int64_t insert_prediction(Connection& db, const PredictionRecord& r) {
   Statement ins = db.prepare(
       "INSERT INTO twin_predictions (experiment_id, content_hash, code_version, created_at, quantity, "
       "extrapolated_to_s, value, u, u_replicas, u_extrapolation, raw_value, correction, law, replicas, particles, "
-      "converged, detail_json) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "converged, detail_json, size_error, size_error_u, u_size) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   ins.bind(1, r.experiment_id);
   ins.bind(2, r.content_hash);
   ins.bind(3, r.code_version);
@@ -126,6 +132,9 @@ std::int64_t insert_prediction(Connection& db, const PredictionRecord& r) {
   ins.bind(15, r.particles);
   ins.bind(16, r.converged ? 1 : 0);
   ins.bind(17, r.detail_json);
+  ins.bind(18, detail::finite_or_null(r.size_error));
+  ins.bind(19, detail::finite_or_null(r.size_error_u));
+  ins.bind(20, detail::finite_or_null(r.u_size));
   ins.step();
   const std::int64_t id = db.last_insert_rowid();
   Statement rep = db.prepare(

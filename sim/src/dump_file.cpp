@@ -15,6 +15,7 @@ DumpWriter::DumpWriter(const std::filesystem::path& path) : mPath(path), mOut(pa
 }
 
 void DumpWriter::write(const DumpFrame& f) {
+  if (f.time_s) mOut << "ITEM: TIME\n" << *f.time_s << '\n';
   mOut << "ITEM: TIMESTEP\n" << f.timestep << "\nITEM: NUMBER OF ATOMS\n" << f.size() << "\n";
   mOut << "ITEM: BOX BOUNDS ff ff ff\n";
   for (const auto& b : f.box_m) mOut << b[0] << ' ' << b[1] << '\n';
@@ -60,8 +61,13 @@ std::vector<DumpFrame> parse_dump(std::string_view text, const std::string& name
       ++i;
       continue;
     }
-    if (lines[i].rfind("ITEM: TIMESTEP", 0) != 0) throw InputError(where(i), "expected 'ITEM: TIMESTEP'");
     DumpFrame f;
+    if (lines[i].rfind("ITEM: TIME", 0) == 0 && lines[i].rfind("ITEM: TIMESTEP", 0) != 0) {
+      const auto t = detail::split_ws(need(i + 1));
+      f.time_s = num(i + 1, t.empty() ? std::string_view() : t[0]);
+      i += 2;
+    }
+    if (need(i).rfind("ITEM: TIMESTEP", 0) != 0) throw InputError(where(i), "expected 'ITEM: TIMESTEP'");
     f.timestep = integer(i + 1, detail::split_ws(need(i + 1)).empty() ? "" : detail::split_ws(need(i + 1))[0]);
     if (need(i + 2).rfind("ITEM: NUMBER OF ATOMS", 0) != 0) throw InputError(where(i + 2), "expected 'ITEM: NUMBER OF ATOMS'");
     const std::int64_t n = integer(i + 3, need(i + 3));

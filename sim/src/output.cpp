@@ -34,44 +34,57 @@ void write_vtk_particles(const std::filesystem::path& path, const ParticleStore&
   detail::write_atomically(path, o.str());
 }
 
-void write_vtk_container(const std::filesystem::path& path, const ContainerShape& s) {
+ContainerMesh container_mesh(const ContainerShape& s, const std::filesystem::path& where) {
   if (!(s.radius_m > 0.0) || !(s.height_m > 0.0) || s.segments < 3) {
-    throw InputError(path.string(), "container shape needs radius > 0, height > 0 and >= 3 segments");
+    throw InputError(where.string(), "container shape needs radius > 0, height > 0 and >= 3 segments");
   }
   const auto m = static_cast<std::size_t>(s.segments);
+  ContainerMesh mesh;
+  auto ring = [&](double z, const Vec3& d) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const double a = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(m);
+      mesh.points.push_back({d.x + s.radius_m * std::cos(a), d.y + s.radius_m * std::sin(a), z + d.z});
+    }
+  };
+  ring(s.floor_z_m, s.displacement_m);                      // side, bottom: 0 .. m-1
+  ring(s.floor_z_m + s.height_m, s.displacement_m);         // side, top:    m .. 2m-1
+  ring(s.floor_z_m, s.floor_displacement_m);                // floor:       2m .. 3m-1
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::size_t k1 = (k + 1) % m;
+    mesh.polygons.push_back({k, k1, m + k1, m + k});
+  }
+  std::vector<std::size_t> floor(m), lid(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    floor[k] = 2 * m + k;
+    lid[k] = m + k;
+  }
+  mesh.polygons.push_back(std::move(floor));
+  if (s.with_lid) mesh.polygons.push_back(std::move(lid));
+  return mesh;
+}
+
+void write_vtk_container(const std::filesystem::path& path, const ContainerShape& s) {
+  const ContainerMesh mesh = container_mesh(s, path);
   std::ostringstream o;
   o.precision(17);
   o << "# vtk DataFile Version 3.0\nrigtwin container\nASCII\nDATASET POLYDATA\n";
-  o << "POINTS " << 2 * m << " double\n";
-  for (int ring = 0; ring < 2; ++ring) {
-    const double z = s.floor_z_m + (ring == 0 ? 0.0 : s.height_m) + s.displacement_m.z;
-    for (std::size_t k = 0; k < m; ++k) {
-      const double a = 2.0 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(m);
-      o << s.displacement_m.x + s.radius_m * std::cos(a) << ' ' << s.displacement_m.y + s.radius_m * std::sin(a) << ' '
-        << z << '\n';
-    }
-  }
-  const std::size_t polys = m + 1 + (s.with_lid ? 1 : 0);
-  const std::size_t size = 5 * m + (m + 1) * (s.with_lid ? 2 : 1);
-  o << "POLYGONS " << polys << ' ' << size << '\n';
-  for (std::size_t k = 0; k < m; ++k) {
-    const std::size_t k1 = (k + 1) % m;
-    o << "4 " << k << ' ' << k1 << ' ' << m + k1 << ' ' << m + k << '\n';
-  }
-  o << m;
-  for (std::size_t k = 0; k < m; ++k) o << ' ' << k;
-  o << '\n';
-  if (s.with_lid) {
-    o << m;
-    for (std::size_t k = 0; k < m; ++k) o << ' ' << m + k;
+  o << "POINTS " << mesh.points.size() << " double\n";
+  for (const Vec3& x : mesh.points) o << x.x << ' ' << x.y << ' ' << x.z << '\n';
+  std::size_t size = 0;
+  for (const auto& poly : mesh.polygons) size += 1 + poly.size();
+  o << "POLYGONS " << mesh.polygons.size() << ' ' << size << '\n';
+  for (const auto& poly : mesh.polygons) {
+    o << poly.size();
+    for (const std::size_t k : poly) o << ' ' << k;
     o << '\n';
   }
   detail::write_atomically(path, o.str());
 }
 
 DumpFrame make_dump_frame(const ParticleStore& p, std::int64_t timestep,
-                          const std::array<std::array<double, 2>, 3>& box_m) {
+                          const std::array<std::array<double, 2>, 3>& box_m, std::optional<double> time_s) {
   DumpFrame f;
+  f.time_s = time_s;
   f.timestep = timestep;
   f.box_m = box_m;
   f.has_velocities = true;

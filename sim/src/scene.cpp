@@ -498,6 +498,11 @@ SceneSpec parse_scene(std::string_view toml_text, const std::string& file_name, 
     s.output.series_csv = t->boolean("series_csv").value_or(true);
     s.output.dump = t->boolean("dump").value_or(true);
     s.output.vtk = t->boolean("vtk").value_or(true);
+    if (const auto f = t->string("vtk_format")) {
+      if (*f == "xml") s.output.vtk_format = VtkFormat::xml;
+      else if (*f == "legacy") s.output.vtk_format = VtkFormat::legacy;
+      else t->fail("vtk_format", "expected \"xml\" (.vtp + .pvd) or \"legacy\" (.vtk), got \"" + *f + "\"");
+    }
     s.output.final_state_csv = t->boolean("final_state_csv").value_or(false);
     t->finish();
   }

@@ -293,6 +293,7 @@ void write_results(TomlWriter& ioW, const SceneSpec& inS) {
   ioW.number("dump_interval_s", o.dump_interval_s);
   ioW.boolean("vtk", o.vtk);
   ioW.number("vtk_interval_s", o.vtk_interval_s);
+  ioW.string("vtk_format", o.vtk_format == VtkFormat::legacy ? "legacy" : "xml");
   ioW.boolean("final_state_csv", o.final_state_csv);
 }
 

@@ -14,6 +14,7 @@
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/sim/build.hpp"
 #include "rigtwin/sim/output.hpp"
+#include "vtk_frames.hpp"
 
 namespace rigtwin::sim {
 namespace {
@@ -57,12 +58,6 @@ std::array<std::array<double, 2>, 3> dump_box(const SceneSpec& s, const Particle
   double ztop = s.container.floor_z_m + s.container.height_m;
   for (const Vec3& x : p.positions()) ztop = std::max(ztop, x.z + pad);
   return {{{-rc - pad, rc + pad}, {-rc - pad, rc + pad}, {s.container.floor_z_m - pad, ztop}}};
-}
-
-std::string frame_name(const char* stem, std::int64_t step, const char* ext) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%s_%09lld.%s", stem, static_cast<long long>(step), ext);
-  return b;
 }
 
 bool has_strobe(const SceneSpec& s) {
@@ -177,6 +172,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
   std::optional<CsvSeriesWriter> series;
   std::optional<DumpWriter> dump;
   std::optional<CsvSeriesWriter> strobe_csv;
+  std::optional<detail::VtkFrames> vtk;
   if (write) {
     std::error_code ec;
     std::filesystem::create_directories(opts.out_dir, ec);
@@ -196,6 +192,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
       dump.emplace(opts.out_dir / "dump.lammpstrj");
       rep.files.push_back(opts.out_dir / "dump.lammpstrj");
     }
+    if (s.output.vtk) vtk.emplace(opts.out_dir, s);
   }
 
   std::optional<Simulation> sim;
@@ -305,12 +302,11 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
         next_series = t + s.output.series_interval_s;
       }
       if (dump && s.output.dump_interval_s > 0.0 && t >= next_dump - 0.5 * dt) {
-        dump->write(make_dump_frame(sim->particles(), sim->step_count(), dump_box(s, sim->particles())));
+        dump->write(make_dump_frame(sim->particles(), sim->step_count(), dump_box(s, sim->particles()), sim->time_s()));
         next_dump = t + s.output.dump_interval_s;
       }
-      if (write && s.output.vtk && s.output.vtk_interval_s > 0.0 && t >= next_vtk - 0.5 * dt) {
-        const auto p = opts.out_dir / frame_name("particles", sim->step_count(), "vtk");
-        write_vtk_particles(p, sim->particles(), t);
+      if (vtk && s.output.vtk_interval_s > 0.0 && t >= next_vtk - 0.5 * dt) {
+        vtk->frame(*sim);
         next_vtk = t + s.output.vtk_interval_s;
       }
       if (opts.on_check) opts.on_check(*sim, StageCheck{k, &st, sr.start_time_s, done, max_steps, b.mean_diameter_m});
@@ -364,15 +360,9 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
 
   rep.measurements = measure_bed(*sim, s, b.mean_diameter_m);
   if (write) {
-    if (dump) dump->write(make_dump_frame(sim->particles(), sim->step_count(), dump_box(s, sim->particles())));
-    if (s.output.vtk) {
-      write_vtk_particles(opts.out_dir / "particles_final.vtk", sim->particles(), sim->time_s());
-      const Vec3 d = wall_displacement(*sim, "side");
-      write_vtk_container(opts.out_dir / "container_final.vtk",
-                          ContainerShape{0.5 * s.container.diameter_m, s.container.floor_z_m, s.container.height_m,
-                                         s.container.lid, d, 72});
-      rep.files.push_back(opts.out_dir / "particles_final.vtk");
-      rep.files.push_back(opts.out_dir / "container_final.vtk");
+    if (dump) dump->write(make_dump_frame(sim->particles(), sim->step_count(), dump_box(s, sim->particles()), sim->time_s()));
+    if (vtk) {
+      for (const auto& f : vtk->final(*sim)) rep.files.push_back(f);
     }
     if (s.output.final_state_csv) {
       write_particle_state_csv(opts.out_dir / "particles_final.csv", sim->particles());

@@ -1,6 +1,9 @@
 // `rigtwin experiment|powder|container` end to end: the real binary on a real temporary file.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <fstream>
@@ -123,6 +126,37 @@ TEST(CliExperiment, DefaultDbIsRigtwinDbInTheCurrentFolder) {
   const auto c = run_cli({"container", "add", "--name", "c", "--diameter-mm", "50", "--height-mm", "100"}, dir.path);
   ASSERT_EQ(c.exit_code, 0) << show(c);
   EXPECT_TRUE(std::filesystem::exists(dir.path / "rigtwin.db"));
+}
+
+// RIGTWIN_DB (app/src/db_cli.hpp) replaces rigtwin.db as the default of every --db; a --db given
+// still wins.
+TEST(CliExperiment, RigtwinDbEnvironmentIsTheDefaultDatabase) {
+  TempDir dir;
+  const std::filesystem::path lab = dir.path / "lab.db";
+  auto in_child = [&] {
+    if (::chdir(dir.path.c_str()) != 0) ::_exit(126);
+    ::setenv("RIGTWIN_DB", lab.c_str(), 1);
+  };
+  const std::vector<std::string> add = {"container", "add", "--name", "c", "--diameter-mm", "50", "--height-mm", "100"};
+  ASSERT_EQ(rigtwin::test::wait_exit(rigtwin::test::spawn_rigtwin(add, in_child)), 0);
+  EXPECT_TRUE(std::filesystem::exists(lab));
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "rigtwin.db"));
+  const std::filesystem::path other = dir.path / "other.db";
+  ASSERT_EQ(rigtwin::test::wait_exit(rigtwin::test::spawn_rigtwin(rigtwin::test::with(add, {"--db", other.string()}), in_child)), 0);
+  EXPECT_TRUE(std::filesystem::exists(other));
+  // --help names the variable.
+  const auto help = run_cli({"experiment", "list", "--help"});
+  EXPECT_NE(help.out.find("RIGTWIN_DB"), std::string::npos) << help.out;
+}
+
+// --version: the version and the commit, exit 0, no database needed or created.
+TEST(CliExperiment, VersionNamesTheCommitWithoutADatabase) {
+  TempDir dir;
+  const auto r = run_cli({"--version"}, dir.path);
+  EXPECT_EQ(r.exit_code, 0) << show(r);
+  EXPECT_EQ(r.out.rfind("rigtwin 0.", 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("+g"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path));
 }
 
 struct CliBad {

@@ -54,10 +54,17 @@ TEST(CliSim, RunPrintsTheJsonSummaryWithUnits) {
     std::ofstream o(scene2);
     o << text;
   }
-  const CliResult r2 = run_cli({"-q", "sim", "run", scene2.string(), "--json"});
+  // Without -q it shows its progress with the time left on stderr (issue 19), ending at 100 %;
+  // stdout keeps the JSON alone.
+  const CliResult r2 = run_cli({"sim", "run", scene2.string(), "--json", "--out", (out.path / "second").string()});
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_NE(r2.err.find("100 %, stage 1/1"), std::string::npos) << r2.err;
+  EXPECT_NE(r2.err.find(" s left"), std::string::npos) << r2.err;
   const auto j2 = nlohmann::json::parse(r2.out);
   EXPECT_EQ(j2["steps"], 5000);
+  // Its ParaView collection: the frames' files with the simulated time (docs/scenes.md "Output").
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "second" / "particles.pvd"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "second" / "particles_final.vtp"));
   EXPECT_NEAR(j2["stages"][0]["start_time_s"].get<double>(), 0.01, 1e-12);
 }
 

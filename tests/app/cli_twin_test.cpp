@@ -75,7 +75,7 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE scene_text LIKE '%method = \"checkpoint\"%' "
                              "AND code_version LIKE '0.1.0+g%' AND dt_s > 0 AND wall_s > 0"),
             1);
-  EXPECT_TRUE(fs::exists(dir.path / j["output_dir"].get<std::string>() / "particles_final.vtk"));
+  EXPECT_TRUE(fs::exists(dir.path / j["output_dir"].get<std::string>() / "particles_final.vtp"));
 
   // The same request again: reused, nothing new stored, no DEM run.
   const auto again = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
@@ -121,7 +121,8 @@ TEST(CliTwin, RunStoresTheTwinBesideItsExperimentAndReusesIt) {
   const auto vtk = run_cli({"export", "vtk", "--db", file, "--simulation", std::to_string(sim_id), "--out",
                             (dir.path / "vtk").string()});
   ASSERT_EQ(vtk.exit_code, 0) << vtk.err;
-  EXPECT_TRUE(fs::exists(dir.path / "vtk" / "particles_final.vtk"));
+  EXPECT_TRUE(fs::exists(dir.path / "vtk" / "particles_final.vtp"));
+  EXPECT_TRUE(fs::exists(dir.path / "vtk" / "particles.pvd"));
   const auto sims = run_cli({"export", "simulations", "--db", file});
   EXPECT_NE(sims.out.find("packing_density_bulk_eq8"), std::string::npos);
 }

@@ -39,6 +39,9 @@ PredictionRecord sample_prediction() {
   r.particles = 812;
   r.converged = true;
   r.detail_json = R"({"u_contains":"test"})";
+  r.size_error = -0.0041;
+  r.size_error_u = 0.0052;
+  r.u_size = std::hypot(-0.0041, 0.0052);
   r.replica_rows = {{0, std::nullopt, 0.545, 0.005, "stretched_exponential", true, R"({"fits":[]})"},
                     {1, std::nullopt, std::numeric_limits<double>::quiet_NaN(), 0.0, "", false, "{}"}};
   return r;
@@ -60,6 +63,9 @@ TEST(Predictions, RoundTripWithReplicas) {
   EXPECT_EQ(out.particles, 812);
   EXPECT_TRUE(out.converged);
   EXPECT_FALSE(out.created_at.empty());
+  EXPECT_DOUBLE_EQ(out.size_error, -0.0041);
+  EXPECT_DOUBLE_EQ(out.size_error_u, 0.0052);
+  EXPECT_DOUBLE_EQ(out.u_size, in.u_size);
   ASSERT_EQ(out.replica_rows.size(), 2u);
   EXPECT_DOUBLE_EQ(out.replica_rows[0].value, 0.545);
   EXPECT_TRUE(std::isnan(out.replica_rows[1].value));  // NULL back as NaN
@@ -94,6 +100,12 @@ TEST(Predictions, BadRecordsNameTheFieldAndWriteNothing) {
   r.u = -1.0;
   EXPECT_EQ(field_of(r), "u");
   r = sample_prediction();
+  r.size_error_u = -0.001;
+  EXPECT_EQ(field_of(r), "size_error_u");
+  r = sample_prediction();
+  r.u_size = -0.001;
+  EXPECT_EQ(field_of(r), "u_size");
+  r = sample_prediction();
   r.detail_json = "{not json";
   EXPECT_EQ(field_of(r), "detail_json");
   r = sample_prediction();
@@ -109,6 +121,28 @@ TEST(Predictions, BadRecordsNameTheFieldAndWriteNothing) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "prediction");
   }
+}
+
+// Schema 6 -> 7 (db/src/migrations.cpp): a prediction stored before the size error was estimated
+// keeps its row, and reads back with the size error unknown (NaN), not zero.
+TEST(Predictions, RowsFromBeforeTheSizeErrorReadItAsUnknown) {
+  DbTempDir dir;
+  {
+    Connection db(dir.file(), OpenMode::read_write_create);
+    migrate(db, 6);
+    db.exec("INSERT INTO twin_predictions (content_hash, code_version, created_at, quantity, extrapolated_to_s, "
+            "value, u, law, replicas, particles, converged) VALUES ('h6', 'v', '2026-01-01T00:00:00Z', "
+            "'packing_density_bulk_eq8', 30, 0.55, 0.01, 'exponential', 1, 806, 1)");
+  }
+  Connection db = open_database(dir.file());
+  EXPECT_EQ(schema_version(db), latest_schema_version());
+  const auto id = find_prediction_by_hash(db, "h6");
+  ASSERT_TRUE(id);
+  const PredictionRecord r = get_prediction(db, *id);
+  EXPECT_DOUBLE_EQ(r.value, 0.55);
+  EXPECT_TRUE(std::isnan(r.size_error));
+  EXPECT_TRUE(std::isnan(r.size_error_u));
+  EXPECT_TRUE(std::isnan(r.u_size));
 }
 
 }  // namespace

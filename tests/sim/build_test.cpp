@@ -143,7 +143,7 @@ TEST(RunScene, SmallSettleEndToEnd) {
   if (std::isfinite(p.packing_fraction)) {
     EXPECT_NEAR(p.packing_fraction, r.measurements.peer->packing_fraction, 1e-12);
   }
-  for (const char* name : {"series.csv", "particles_final.vtk", "container_final.vtk", "particles_final.csv"}) {
+  for (const char* name : {"series.csv", "particles_final.vtp", "container_final.vtp", "particles.pvd", "container.pvd", "particles_final.csv"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out.path / name)) << name;
   }
   std::ifstream series(out.path / "series.csv");

@@ -326,7 +326,9 @@ TEST(SceneWriter, PathsAreRelativeToTheBaseWhenTheyCanBe) {
 TEST(SceneWriter, MeasureAndOutputOptionsRoundTrip) {
   SceneSpec s = base_spec();
   s.measure = {{}, 0.9e-3, 0.6e-3, false, 3e-4, false, 2e-4, 1e-6};
-  s.output = {1e-3, 0.01, 0.02, false, false, false, true};
+  s.output = {1e-3, 0.01, 0.02, false, false, false, VtkFormat::legacy, true};
+  expect_round_trip(s, cData);
+  s.output.vtk_format = VtkFormat::xml;
   expect_round_trip(s, cData);
   s.measure.slab_heights_m = {1e-3, 2e-3, 3e-3, 4e-3, 5e-3, 6e-3, 7e-3, 8e-3, 9e-3, 10e-3, 11e-3};
   s.measure.peer_region = true;

@@ -14,6 +14,7 @@
 #include "rigtwin/twin/error.hpp"
 #include "rigtwin/twin/experiment.hpp"
 #include "rigtwin/twin/prediction.hpp"
+#include "rigtwin/twin/size_error.hpp"
 #include "twin_lab.hpp"
 
 namespace rigtwin::twin {
@@ -54,9 +55,16 @@ TEST(TwinPrediction, ReplicasCombineIntoAValueWithinItsUncertainty) {
   EXPECT_EQ(r.particles, 800);
   EXPECT_DOUBLE_EQ(r.extrapolated_to_s, 30.0);
   EXPECT_GT(r.u, 0.0);
-  EXPECT_NEAR(r.u, std::hypot(r.u_replicas, r.u_extrapolation), 1e-15);
+  // No run holds a container correction: the raw reading, with the raw size law's error in u.
+  const SizeError size = size_error(800, cSizeLawRaw);
+  EXPECT_DOUBLE_EQ(r.size_error, size.value);
+  EXPECT_DOUBLE_EQ(r.size_error_u, size.u);
+  EXPECT_DOUBLE_EQ(r.u_size, size.u_size);
+  EXPECT_NEAR(r.u, std::sqrt(r.u_replicas * r.u_replicas + r.u_extrapolation * r.u_extrapolation +
+                             r.u_size * r.u_size), 1e-15);
   EXPECT_LT(std::abs(r.value - kww(30.0)), 3.0 * r.u) << r.value << " vs " << kww(30.0) << " u " << r.u;
-  EXPECT_LT(r.u, 0.02);  // informative: the law is well determined by 6 s of readings
+  // informative: the law is well determined by 6 s of readings (the size error aside)
+  EXPECT_LT(std::sqrt(r.u * r.u - r.u_size * r.u_size), 0.02);
   double mean = 0.0;
   for (const auto& x : r.replica_rows) {
     EXPECT_TRUE(std::isfinite(x.value));
@@ -92,7 +100,11 @@ TEST(TwinPrediction, ContainerCorrectionShiftsTheValueAndJoinsU) {
   double var = 0.0;
   for (const double x : c) var += (x - mean) * (x - mean);
   const double u_corr = std::hypot(std::sqrt(var / 2.0 / 3.0), cWallLayerModelU);
-  EXPECT_NEAR(cor.u, std::sqrt(raw.u * raw.u + u_corr * u_corr), 1e-15);
+  // The corrected value carries the corrected value's size law, the raw one the raw law's.
+  EXPECT_DOUBLE_EQ(cor.size_error, size_error(800, cSizeLawCorrected).value);
+  EXPECT_DOUBLE_EQ(raw.size_error, size_error(800, cSizeLawRaw).value);
+  EXPECT_NEAR(cor.u, std::sqrt(raw.u * raw.u - raw.u_size * raw.u_size + u_corr * u_corr + cor.u_size * cor.u_size),
+              1e-15);
   EXPECT_NE(cor.content_hash, raw.content_hash);
   EXPECT_NE(prediction_line(cor).find("in the real container"), std::string::npos) << prediction_line(cor);
   // One replica without a correction (its bed had no core): no correction at all, said so.
@@ -103,7 +115,7 @@ TEST(TwinPrediction, ContainerCorrectionShiftsTheValueAndJoinsU) {
 TEST(TwinPrediction, OneReplicaHasNoScatterTerm) {
   const TwinPrediction p = predict({synthetic_run(4, 80, 5e-4, true)}, 10.0, std::nullopt, "v");
   EXPECT_EQ(p.record.u_replicas, 0.0);
-  EXPECT_EQ(p.record.u, p.record.u_extrapolation);
+  EXPECT_DOUBLE_EQ(p.record.u, std::hypot(p.record.u_extrapolation, p.record.u_size));
   EXPECT_TRUE(p.record.converged);
 }
 
@@ -132,6 +144,24 @@ TEST(TwinPrediction, BadDurationAndUnfittableSeriesAreRefused) {
   EXPECT_TRUE(std::isnan(p.record.replica_rows[1].value));
   EXPECT_FALSE(p.fits[1].failure.empty());
   EXPECT_DOUBLE_EQ(p.record.value, p.record.replica_rows[0].value);
+}
+
+// The size error's law (twin/size_error.hpp): e(N) = c N^(-1/3), so eight times the particles
+// halve it; u_size holds e and its u; the measured laws are finite, and the container correction
+// leaves a smaller trend than the raw reading's (docs/twin_size.json).
+TEST(SizeError, ScalesAsTheCubeRootOfTheParticleCount) {
+  const SizeLaw law{-0.6, 0.1};
+  const SizeError a = size_error(1000, law), b = size_error(8000, law);
+  EXPECT_NEAR(a.value, -0.06, 1e-15);
+  EXPECT_NEAR(a.u, 0.01, 1e-15);
+  EXPECT_NEAR(b.value, a.value / 2.0, 1e-15);
+  EXPECT_NEAR(b.u, a.u / 2.0, 1e-15);
+  EXPECT_NEAR(a.u_size, std::hypot(0.06, 0.01), 1e-15);
+  for (const SizeLaw& m : {cSizeLawCorrected, cSizeLawRaw}) {
+    EXPECT_TRUE(std::isfinite(m.c));
+    EXPECT_GT(m.c_u, 0.0);
+  }
+  EXPECT_LT(std::abs(cSizeLawCorrected.c), std::abs(cSizeLawRaw.c));
 }
 
 TEST(StrobePlan, UpwardZeroCrossingOfTheReferenceAxisAfterTheRamp) {

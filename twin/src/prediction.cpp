@@ -12,6 +12,7 @@
 
 #include "rigtwin/twin/error.hpp"
 #include "rigtwin/twin/run.hpp"
+#include "rigtwin/twin/size_error.hpp"
 #include "run_record.hpp"
 
 namespace rigtwin::twin {
@@ -206,7 +207,13 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   r.correction = correct ? "wall_layer" : "none";
   r.u_replicas = u_rep;
   r.u_extrapolation = u_ext;
-  r.u = std::sqrt(u_rep * u_rep + u_ext * u_ext + u_corr * u_corr);
+  // The finite-size error of a bed of this many particles (size_error.hpp): stored with its u and
+  // taken into u, the value not shifted.
+  const SizeError size = size_error(particles, correct ? cSizeLawCorrected : cSizeLawRaw);
+  r.size_error = size.value;
+  r.size_error_u = size.u;
+  r.u_size = size.u_size;
+  r.u = std::sqrt(u_rep * u_rep + u_ext * u_ext + u_corr * u_corr + size.u_size * size.u_size);
   r.law = std::max_element(law_votes.begin(), law_votes.end(), [](const auto& a, const auto& b) {
             return a.second < b.second;
           })->first;
@@ -215,11 +222,16 @@ TwinPrediction predict(const std::vector<db::SimulationRecord>& runs, double dur
   r.converged = all_converged;
   nlohmann::json detail{
       {"usable_replicas", values.size()},
-      {"u_contains", "u^2 = u_replicas^2 + u_extrapolation^2 + u_correction^2: u_replicas = sd of the replicas' "
-                     "values / sqrt(K); u_extrapolation = rms of the replicas' model-averaged u (Burnham & Anderson "
-                     "2002 Eq. 4.9: fit and choice of law); u_correction = sd of the replicas' container corrections "
-                     "/ sqrt(K) combined with the layer model's own u (0.010, its largest miss between simulated containers); 0 "
-                     "without the correction"},
+      {"u_contains", "u^2 = u_replicas^2 + u_extrapolation^2 + u_correction^2 + u_size^2: u_replicas = sd of the "
+                     "replicas' values / sqrt(K); u_extrapolation = rms of the replicas' model-averaged u (Burnham & "
+                     "Anderson 2002 Eq. 4.9: fit and choice of law); u_correction = sd of the replicas' container "
+                     "corrections / sqrt(K) combined with the layer model's own u (0.010, its largest miss between "
+                     "simulated containers), 0 without the correction; u_size = sqrt(size_error^2 + size_error_u^2), "
+                     "the finite-size error c N^(-1/3) measured by bench/twin_size_study.py (docs/twin_size.json)"},
+      {"size_law", {{"c", correct ? cSizeLawCorrected.c : cSizeLawRaw.c},
+                    {"c_u", correct ? cSizeLawCorrected.c_u : cSizeLawRaw.c_u},
+                    {"of", correct ? "the value corrected to the real container" : "the twin's raw reading"},
+                    {"source", "bench/twin_size_study.py, docs/twin_size.json (demo experiment 5)"}}},
       {"correction", r.correction},
       {"container_correction", correct ? nlohmann::json(c_mean) : nlohmann::json(nullptr)},
       {"u_correction", u_corr},
@@ -258,9 +270,11 @@ std::int64_t store_prediction(db::Connection& conn, TwinPrediction& p) {
 std::string prediction_line(const db::PredictionRecord& r) {
   const std::string corrected =
       r.correction == "wall_layer" ? fmt::format(", in the real container; {:.3f} in the twin's", r.raw_value) : std::string();
-  return fmt::format("ρ = {:.3f} ± {:.3f} at {:g} s ({}, {} replica{}, {}, {} particles{})", r.value, r.u,
+  const std::string size =
+      std::isfinite(r.size_error) ? fmt::format(" (size error {:+.3f} in u)", r.size_error) : std::string();
+  return fmt::format("ρ = {:.3f} ± {:.3f} at {:g} s ({}, {} replica{}, {}, {} particles{}{})", r.value, r.u,
                      r.extrapolated_to_s, law_label(r.law), r.replicas, r.replicas == 1 ? "" : "s",
-                     r.converged ? "converged" : "not converged", r.particles, corrected);
+                     r.converged ? "converged" : "not converged", r.particles, size, corrected);
 }
 
 }  // namespace rigtwin::twin

@@ -2,6 +2,7 @@
 #include "rigtwin/twin/scene.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +23,6 @@ constexpr const auto& cPositions_m = model::cPaperPositionHeights_m;  // A, B, C
 /// Rayleigh fraction the softened modulus is fitted to (0.25 t_R of the smallest particle).
 constexpr double cRayleighFraction = 0.25;
 /// Gravity as the twin's scenes give it (sim's default uniform field).
-constexpr double cG_m_s2 = 9.81;
 
 /// The DEM material of the powder: the base scene's first, else the catalogue's entry for the
 /// powder's material key (one record, sim/catalogue_material.hpp).
@@ -102,9 +102,13 @@ double twin_time_step_s(const TwinOptions& o) noexcept {
   return o.base && o.base->time_step.fixed_s > 0.0 ? o.base->time_step.fixed_s : o.dt_s;
 }
 
+double twin_step_rule_speed_m_s(double fall_height_m) noexcept {
+  // The scenes' own gravity: the fall is simulated.
+  return std::max(std::sqrt(2.0 * sim::cDefaultGravity_m_s2 * std::max(fall_height_m, 0.0)), cStepRuleMinSpeed_m_s);
+}
+
 double twin_step_rule_s(double d_min_m, double fall_height_m) noexcept {
-  const double v = std::max(std::sqrt(2.0 * cG_m_s2 * std::max(fall_height_m, 0.0)), cStepRuleMinSpeed_m_s);
-  return cStepTravel * 0.5 * d_min_m / v;
+  return cStepTravel * 0.5 * d_min_m / twin_step_rule_speed_m_s(fall_height_m);
 }
 
 TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_height_m, double packing_before,
@@ -145,16 +149,22 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
   const double v_particle = std::numbers::pi / 6.0 * mean_d3;
   const double n_real = packing_before * std::numbers::pi / 4.0 * c.inner_diameter_m * c.inner_diameter_m * fill_height_m / v_particle;
   double s = std::cbrt(static_cast<double>(o.target_particles) / n_real);
-  if (s * c.inner_diameter_m < d_limit) {
-    s = d_limit / c.inner_diameter_m;
-    b.notes.push_back(fmt::format("scale raised to keep the inner diameter at {:g} mean radii (paper Sec. 4.1)",
-                                  o.min_radii_across));
-  }
+  const bool raised = s * c.inner_diameter_m < d_limit;
+  if (raised) s = d_limit / c.inner_diameter_m;
   s = std::min(s, 1.0);
   b.scale = s;
   b.diameter_m = s * c.inner_diameter_m;
   b.fill_height_m = s * fill_height_m;
   b.particle_count = std::max<std::int64_t>(1, std::llround(n_real * s * s * s));
+  if (raised) {
+    // Said where it is made, not only in the stored notes: a user who asked for 200 particles and
+    // runs 806 should know why the run takes four times longer.
+    b.notes.push_back(fmt::format("{} particles asked, {} run: scale raised to keep the inner diameter at {:g} "
+                                  "mean radii (paper Sec. 4.1), the twin's floor",
+                                  o.target_particles, b.particle_count, o.min_radii_across));
+    if (static_cast<double>(b.particle_count) > 1.1 * static_cast<double>(o.target_particles))
+      spdlog::warn("twin: {}", b.notes.back());
+  }
   if (b.particle_count > o.max_particles) {
     throw TwinError(Subject::bed_size, fmt::format("the scaled bed of powder '{}' in container '{}' needs {} particles "
                                                     "(> the limit {}): the bed is {:.1f} diameters tall",
@@ -182,7 +192,7 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
     b.notes.push_back(fmt::format("time step {:.3g} s by the step rule: the smallest particle ({:.1f} um) moves {:g} "
                                   "of its radius per step at {:.3g} m/s (the fall from the insertion's top, {:.3f} mm)",
                                   b.dt_s, b.d_min_m * 1e6, cStepTravel,
-                                  std::max(std::sqrt(2.0 * cG_m_s2 * fall_m), cStepRuleMinSpeed_m_s), fall_m * 1e3));
+                                  twin_step_rule_speed_m_s(fall_m), fall_m * 1e3));
   }
   // The modulus whose Rayleigh time of the smallest particle is dt / 0.25.
   const double dt_s = b.dt_s;

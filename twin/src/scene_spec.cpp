@@ -78,7 +78,7 @@ sim::SceneSpec settle_scene(const TwinBed& b, const TwinOptions& o) {
   s.insertion.solid_fraction = cInsertionSolidFraction;
   // Settled when the kinetic energy per particle is below 1e-6 of m g d of a mean particle.
   const double m_mean = b.particle_density_kg_m3 * std::numbers::pi / 6.0 * std::pow(b.d_mean_m, 3);
-  const double ke_stop = 1e-6 * static_cast<double>(b.particle_count) * m_mean * 9.81 * b.d_mean_m;
+  const double ke_stop = 1e-6 * static_cast<double>(b.particle_count) * m_mean * sim::cDefaultGravity_m_s2 * b.d_mean_m;
   sim::StageSpec settle;
   settle.kind = sim::StageSpec::Kind::settle;
   settle.name = "settle";

@@ -7,6 +7,7 @@
 // covariance (JSON). One transaction per prediction; identified by a content hash (the replicas'
 // run hashes + the duration + the code version), so asking again returns the stored one.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,12 @@ struct PredictionRecord {
   double u_extrapolation = 0.0;           ///< fit + choice of law, per replica (rms)
   double raw_value = 0.0;                 ///< before any correction
   std::string correction = "none";
+  /// The finite-size error of `value` at `particles` (rho(N) - rho_inf from the size study,
+  /// twin/size_error.hpp), its u, and the u it adds to `u` (sqrt(size_error^2 + size_error_u^2));
+  /// NaN (NULL) where it was not estimated (rows of schema < 7).
+  double size_error = std::numeric_limits<double>::quiet_NaN();
+  double size_error_u = std::numeric_limits<double>::quiet_NaN();
+  double u_size = std::numeric_limits<double>::quiet_NaN();
   std::string law;                        ///< the law most replicas selected
   int replicas = 0;
   std::int64_t particles = 0;

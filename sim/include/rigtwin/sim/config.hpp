@@ -12,6 +12,11 @@
 
 namespace rigtwin::sim {
 
+/// Gravity of every scene unless it names its own (m/s^2): 9.81, as the peers' input scripts
+/// (LIGGGHTS, LAMMPS; docs/scenes.md) use it. The rig model's Gamma = A w^2 / g takes standard
+/// gravity, 9.80665 (model/kinematics.hpp): the two differ by 0.035 %.
+inline constexpr double cDefaultGravity_m_s2 = 9.81;
+
 /// One material (a particle type or a wall).
 struct MaterialProps {
   std::string name;
@@ -123,7 +128,7 @@ struct EngineConfig {
   ContactModelChoice model{};
   std::vector<WallSpec> walls;
   ContainerMotion motion{};
-  Vec3 gravity_m_s2{0.0, 0.0, -9.81};
+  Vec3 gravity_m_s2{0.0, 0.0, -cDefaultGravity_m_s2};
   TimeStepChoice dt{};
   /// Verlet skin (m); <= 0: 0.2 * the smallest diameter (the peers'
   /// 0.2 d). The list is rebuilt when any particle (or moving wall) has moved skin/2.

@@ -1,10 +1,12 @@
 #pragma once
-// LAMMPS-style text dumps ("ITEM: TIMESTEP", "ITEM: NUMBER OF ATOMS", "ITEM: BOX BOUNDS",
+// LAMMPS-style text dumps ("ITEM: TIME" when the time is known, as LAMMPS writes it with
+// `dump_modify time yes` and OVITO reads it as the frame's Time attribute; "ITEM: TIMESTEP", "ITEM: NUMBER OF ATOMS", "ITEM: BOX BOUNDS",
 // "ITEM: ATOMS id type radius x y z vx vy vz"), the format OVITO and peers/phi.py read. SI units.
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +14,7 @@
 namespace rigtwin::sim {
 
 struct DumpFrame {
+  std::optional<double> time_s;  ///< simulated time; written as ITEM: TIME when set
   std::int64_t timestep = 0;
   std::array<std::array<double, 2>, 3> box_m{};  ///< x, y, z bounds (lo, hi)
   std::vector<std::int64_t> id;
@@ -35,7 +38,7 @@ class DumpWriter {
   std::ofstream mOut;
 };
 
-/// Every frame of a dump; columns are found by name (id, radius or diameter, x, y, z required;
+/// Every frame of a dump (an ITEM: TIME before a frame's TIMESTEP is read into time_s); columns are found by name (id, radius or diameter, x, y, z required;
 /// type, vx, vy, vz optional). Errors name "name:line".
 [[nodiscard]] std::vector<DumpFrame> parse_dump(std::string_view text, const std::string& name);
 /// The last frame of a dump file (as phi.py uses).

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,21 +22,32 @@ namespace rigtwin::sim {
 void write_vtk_particles(const std::filesystem::path& path, const ParticleStore& particles, double time_s);
 
 /// The container as VTK legacy POLYDATA: the side wall as `segments` quads from the floor to
-/// floor + height, the floor as a polygon, the lid too when `with_lid`; shifted by the current
-/// rigid displacement of the container.
+/// floor + height, the floor as a polygon, the lid too when `with_lid`; the side (and lid) shifted
+/// by the side wall's displacement, the floor by the floor's (they differ where only the floor
+/// moves, as in the peer scene S2).
 struct ContainerShape {
   double radius_m = 0.0;
   double floor_z_m = 0.0;
   double height_m = 0.0;
   bool with_lid = false;
-  Vec3 displacement_m{};
+  Vec3 displacement_m{};        ///< of the side wall (and the lid)
+  Vec3 floor_displacement_m{};  ///< of the floor
   int segments = 72;
 };
 void write_vtk_container(const std::filesystem::path& path, const ContainerShape& shape);
 
+/// The container's surface mesh: points (side's bottom ring, side's top ring, floor ring) and
+/// polygons (side quads, floor, lid). Throws InputError(`where`, ...) for a degenerate shape.
+struct ContainerMesh {
+  std::vector<Vec3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+};
+[[nodiscard]] ContainerMesh container_mesh(const ContainerShape& shape, const std::filesystem::path& where);
+
 /// A dump frame from the particle store (types written 1-based, as LAMMPS does).
 [[nodiscard]] DumpFrame make_dump_frame(const ParticleStore& particles, std::int64_t timestep,
-                                        const std::array<std::array<double, 2>, 3>& box_m);
+                                        const std::array<std::array<double, 2>, 3>& box_m,
+                                        std::optional<double> time_s = std::nullopt);
 
 /// A CSV time series: a header of column names, then one row per sample. Values are written with
 /// 17 significant digits; rows are flushed, so a crashed run keeps what it recorded.

@@ -120,6 +120,10 @@ struct MeasureSpec {
   friend bool operator==(const MeasureSpec&, const MeasureSpec&) = default;
 };
 
+/// VTK files for ParaView: XML PolyData (.vtp) with .pvd collections that carry the simulated
+/// time (sim/vtk_xml.hpp), or the legacy text format (.vtk, no time axis) of earlier versions.
+enum class VtkFormat { xml, legacy };
+
 struct OutputSpec {
   double series_interval_s = 0.0;    ///< CSV time series interval; 0: each stage check
   double dump_interval_s = 0.0;      ///< LAMMPS dump interval; 0: final frame only
@@ -127,6 +131,7 @@ struct OutputSpec {
   bool series_csv = true;
   bool dump = true;
   bool vtk = true;
+  VtkFormat vtk_format = VtkFormat::xml;  ///< key vtk_format = "xml" | "legacy"
   bool final_state_csv = false;      ///< per-particle final state (explicit scenes)
   friend bool operator==(const OutputSpec&, const OutputSpec&) = default;
 };
@@ -144,7 +149,7 @@ struct SceneSpec {
   ContactModelChoice contact{};
   TimeStepChoice time_step{};
   double skin_m = 0.0;
-  Vec3 gravity_m_s2{0.0, 0.0, -9.81};
+  Vec3 gravity_m_s2{0.0, 0.0, -cDefaultGravity_m_s2};
   int threads = 1;
   int reorder_every_steps = 2000;
   StabilityLimits stability{};

@@ -147,6 +147,8 @@ constexpr double cStepRuleMinSpeed_m_s = 0.1;
 /// h_fall the top of the insertion (the bed at cInsertionSolidFraction). The fall speed scales
 /// with the bed, so the bed's own weight (its overlap at the floor) is covered with it.
 [[nodiscard]] double twin_step_rule_s(double d_min_m, double fall_height_m) noexcept;
+/// The step rule's reference speed v (m/s) for a fall of `fall_height_m`.
+[[nodiscard]] double twin_step_rule_speed_m_s(double fall_height_m) noexcept;
 
 /// The time step asked for: the base scene's fixed step where it gives one, else
 /// TwinOptions::dt_s; 0 where neither does (plan_twin_bed then takes the step rule). The bed's

@@ -5,6 +5,7 @@
                      [--replicas 3] [--jobs 2] [--front] [--budget-s 2700] > docs/twin_size.json
   twin_size_study.py --report docs/twin_size.json    # the Markdown tables of docs/twin.md, docs/performance.md
   twin_size_study.py --refit docs/twin_size.json     # the fits and the front again, from the runs
+  twin_size_study.py --plot docs/twin_size.json docs/twin_front.svg   # the front as a plot
 
 Each configuration (particles N, dt, cycles cap, settle window) runs in a fresh lab database made
 by `rigtwin demo --no-twin` (embedded demo: iron 30 +- 6 um Gaussian powder; experiments 3, 5 and
@@ -282,8 +283,9 @@ def pareto(points):
             "default_on_front": default[0]["on_front"] if default else None}
 
 
-def refit(doc):
-    """The size fits and the front of a document, from its runs (also `--refit FILE`)."""
+def refit(doc, front=None):
+    """The size fits and the front of a document, from its runs (also `--refit FILE`). front:
+    compute the front (default: where the document has one or a front point)."""
     sized = [p for p in doc["runs"] if p["role"] == "size"]
     doc["size_fit"] = size_fit(sized)
     # The twin's own reading before the container correction (the correction maps the wall layer
@@ -296,8 +298,56 @@ def refit(doc):
     # residual scatter): the stored value's (corrected) and the raw reading's.
     doc["size_fit_replicas"] = size_fit_replicas(sized)
     doc["size_fit_replicas_corrected"] = size_fit_replicas(sized, corrected=True)
-    if any(p["role"] == "front" for p in doc["runs"]):
+    if front is None:
+        front = "front" in doc or any(p["role"] == "front" for p in doc["runs"])
+    if front:
         doc["front"] = pareto(doc["runs"])
+
+
+def plot_front(doc, path):
+    """An SVG of the front (stdlib only): CPU s (log) against |rho - rho_ref| with its u as a bar,
+    front points filled, the default marked; written to `path`."""
+    fr = doc.get("front", {})
+    pts = [p for p in fr.get("points", []) if not p["reference"]]
+    if not pts:
+        raise SystemExit("plot: the document has no front points")
+    W, H, L, R, T, B = 640, 400, 70, 20, 30, 55
+    lo, hi = math.log10(min(p["cpu_s"] for p in pts) / 1.5), math.log10(max(p["cpu_s"] for p in pts) * 1.5)
+    ymax = max(p["abs_error_vs_reference"] + p["abs_error_vs_reference_u"] for p in pts) * 1.1
+    X = lambda c: L + (math.log10(c) - lo) / (hi - lo) * (W - L - R)
+    Y = lambda e: H - B - e / ymax * (H - T - B)
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="12">',
+           f'<rect width="{W}" height="{H}" fill="white"/>',
+           f'<line x1="{L}" y1="{H - B}" x2="{W - R}" y2="{H - B}" stroke="black"/>',
+           f'<line x1="{L}" y1="{T}" x2="{L}" y2="{H - B}" stroke="black"/>',
+           f'<text x="{(L + W - R) / 2}" y="{H - 15}" text-anchor="middle">CPU s of one prediction (log)</text>',
+           f'<text x="15" y="{(T + H - B) / 2}" transform="rotate(-90 15 {(T + H - B) / 2})" text-anchor="middle">'
+           f'|ρ − ρ_ref| (bar: ± u)</text>',
+           f'<text x="{L}" y="18">Twin prediction of demo experiment 5: error against the {fr["reference"].split(": ")[-1]} run</text>']
+    for k in range(int(math.floor(lo)), int(math.ceil(hi)) + 1):
+        for m in (1, 2, 5):
+            c = m * 10 ** k
+            if lo <= math.log10(c) <= hi:
+                out.append(f'<line x1="{X(c):.1f}" y1="{H - B}" x2="{X(c):.1f}" y2="{H - B + 5}" stroke="black"/>')
+                out.append(f'<text x="{X(c):.1f}" y="{H - B + 18}" text-anchor="middle">{c:g}</text>')
+    for i in range(5):
+        e = ymax * i / 4
+        out.append(f'<text x="{L - 6}" y="{Y(e) + 4:.1f}" text-anchor="end">{e:.3f}</text>')
+        out.append(f'<line x1="{L}" y1="{Y(e):.1f}" x2="{W - R}" y2="{Y(e):.1f}" stroke="#ddd"/>')
+    for i, p in enumerate(sorted(pts, key=lambda q: q["cpu_s"])):
+        x, y = X(p["cpu_s"]), Y(p["abs_error_vs_reference"])
+        y1, y2 = Y(max(0.0, p["abs_error_vs_reference"] - p["abs_error_vs_reference_u"])), Y(
+            p["abs_error_vs_reference"] + p["abs_error_vs_reference_u"])
+        out.append(f'<line x1="{x:.1f}" y1="{y1:.1f}" x2="{x:.1f}" y2="{y2:.1f}" stroke="#888"/>')
+        fill = "#1f77b4" if p["on_front"] else "white"
+        out.append(f'<circle cx="{x:.1f}" cy="{y:.1f}" r="5" fill="{fill}" stroke="#1f77b4"/>')
+        label = (f'{p["particles"]}, dt {dt_text(p["dt_s"])}, cap {p["cycles"]:g}, w {p["settle_window_cycles"]:g}'
+                 + (" (default)" if p["default"] else ""))
+        # Neighbours in CPU s alternate above and below their point, so their labels do not overlap.
+        out.append(f'<text x="{x + 8:.1f}" y="{y - 6 if i % 2 == 0 else y + 16:.1f}">{label}</text>')
+    out.append("</svg>")
+    with open(path, "w") as f:
+        f.write("\n".join(out) + "\n")
 
 
 def report(path):
@@ -355,6 +405,10 @@ def report(path):
 def main():
     if len(sys.argv) == 3 and sys.argv[1] == "--report":
         report(sys.argv[2])
+        return 0
+    if len(sys.argv) == 4 and sys.argv[1] == "--plot":
+        with open(sys.argv[2]) as f:
+            plot_front(json.load(f), sys.argv[3])
         return 0
     if len(sys.argv) == 3 and sys.argv[1] == "--refit":
         # Recompute the fits and the front of a document (e.g. after the fits changed); points that
@@ -496,9 +550,7 @@ def main():
         for (cfg, role), point in zip(pending, points):
             point["role"] = role
             doc["runs"].append(point)
-    refit(doc)
-    if args.front:
-        doc["front"] = pareto(doc["runs"])
+    refit(doc, front=args.front)
     doc["total_wall_s"] = time.monotonic() - t_start
     doc["total_cpu_s"] = sum(p["cpu_s"] for p in doc["runs"])
     doc["finished_utc"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())

@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cli_help.hpp"
 #include "commands.hpp"
 #include "version.hpp"
 #include "rigtwin/model/error.hpp"
@@ -43,12 +44,16 @@ int main(int argc, char** argv) {
   rigtwin::app::add_export_command(root);
   rigtwin::app::add_demo_command(root);
 
+  rigtwin::app::finish_help(root);
+
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // --help and --version exit 0; usage errors exit 2 with CLI11's one-line message.
-    const int code = root.exit(e);
-    return code == 0 ? 0 : 2;
+    // --help and --version exit 0 (CLI11 prints them); a usage error is one line naming the flag,
+    // exit 2, like every other bad input.
+    if (e.get_exit_code() == 0) return root.exit(e);
+    std::cerr << "rigtwin: error: " << e.what() << " (rigtwin --help)" << '\n';
+    return 2;
   } catch (const rigtwin::InputError& e) {
     std::cerr << "rigtwin: error: " << e.what() << '\n';
     return 2;

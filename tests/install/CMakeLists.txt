@@ -10,7 +10,8 @@ set_tests_properties(install_prefix_and_consumer PROPERTIES LABELS "install;cli"
 add_test(NAME install_deb_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/deb_test
                  -DCPACK=${CMAKE_CPACK_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.cmake)
-# One at a time with the prefix test (both read the whole build) and never beside another dpkg.
+# Alone (RUN_SERIAL): its demo runs the twin on both cores for about two minutes, which would
+# slow the timing-sensitive tests beside it (the crash and liveness tests) into flakiness.
 set_tests_properties(install_deb_package PROPERTIES LABELS "install;cli" TIMEOUT 900
-                     SKIP_REGULAR_EXPRESSION "SKIPPED:" RESOURCE_LOCK rigtwin_install)
+                     SKIP_REGULAR_EXPRESSION "SKIPPED:" RUN_SERIAL TRUE)
 set_tests_properties(install_prefix_and_consumer PROPERTIES RESOURCE_LOCK rigtwin_install)

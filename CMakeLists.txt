@@ -18,7 +18,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(RIGTWIN_WERROR "Treat compiler warnings as errors (CI)" OFF)
-option(RIGTWIN_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+option(RIGTWIN_NATIVE "Tune for this machine's CPU (-march=native; the `native` preset)" OFF)
+# A portable build (RIGTWIN_NATIVE off, the default): runs on any x86-64 CPU of this baseline, and
+# the pair loop is compiled for x86-64-v3 and -v4 as well and picked at run time
+# (sim/src/kernel_isa.hpp). x86-64-v2 (SSE4.2, POPCNT): every x86-64 CPU since about 2009.
+set(RIGTWIN_ARCH "x86-64-v2" CACHE STRING "Baseline instruction set of a portable build (-march=...)")
 option(RIGTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RIGTWIN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(RIGTWIN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
@@ -54,6 +58,8 @@ if(RIGTWIN_SANITIZE)
 endif()
 if(RIGTWIN_NATIVE)
   add_compile_options(-march=native)
+elseif(RIGTWIN_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${RIGTWIN_ARCH})
 endif()
 if(RIGTWIN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

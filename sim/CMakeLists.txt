@@ -9,6 +9,11 @@ rigtwin_add_library(sim SOURCES ${SIM_SOURCES}
 # thread-count-independence guarantees (tests/sim/engine_invariants_test.cpp). PUBLIC so code
 # that instantiates the contact-law templates is compiled the same way.
 target_compile_options(rigtwin_sim PUBLIC -ffp-contract=off)
+# The pair loop's clones for newer instruction sets in a portable build (src/kernel_isa.hpp);
+# PUBLIC so every translation unit that instantiates a kernel (tests included) sees the same one.
+if(NOT RIGTWIN_NATIVE)
+  target_compile_definitions(rigtwin_sim PUBLIC RIGTWIN_KERNEL_CLONES_ON)
+endif()
 # sqrt without the errno branch (we never read errno): a plain sqrtsd in the contact loop. It
 # changes no result bits (IEEE sqrt is exact-rounded either way).
 target_compile_options(rigtwin_sim PRIVATE -fno-math-errno)

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "contact_geometry.hpp"
+#include "kernel_isa.hpp"
 #include "rigtwin/sim/contact/composed.hpp"
 #include "rigtwin/sim/particles.hpp"
 
@@ -150,7 +151,7 @@ class PairBatch {
     if constexpr (cHasState) mState.resize(cap);
   }
 
-  void gather(const PairInputs& inP, std::span<const State> inState) {
+  RIGTWIN_KERNEL_CLONES void gather(const PairInputs& inP, std::span<const State> inState) {
     for (std::size_t c = 0; c < mN; ++c) {
       const std::uint32_t i = mI[c], j = mJ[c];
       const Vec3 d = inP.pos[j] - inP.pos[i];
@@ -182,8 +183,9 @@ class PairBatch {
 
   /// The contact law over all kept entries. The geometry is the scalar pair evaluation's, term
   /// for term (pair_kernel.hpp, eval_pair), so that the bits agree.
+  // Cloned per instruction set (kernel_isa.hpp): this loop is where AVX2 / AVX-512 lanes pay.
   template <bool kUniform>
-  void run_lanes(std::span<const Params> inParams, double inDt) {
+  RIGTWIN_KERNEL_CLONES void run_lanes(std::span<const Params> inParams, double inDt) {
     const double* __restrict dx = mDx.data();
     const double* __restrict dy = mDy.data();
     const double* __restrict dz = mDz.data();

@@ -34,6 +34,7 @@
 #include "contact_geometry.hpp"
 #include "contact_history.hpp"
 #include "kernel.hpp"
+#include "kernel_isa.hpp"
 #include "pair_batch.hpp"
 #include "pair_blocks.hpp"
 #include "rigtwin/sim/contact/composed.hpp"
@@ -119,6 +120,14 @@ class PairKernel final : public KernelBase {
 
   ForceStats compute(ParticleStore& ioP, std::span<const WallRuntime> inWalls, const Vec3& inGravity, double inDt,
                      int inThreads) override {
+    return compute_forces(ioP, inWalls, inGravity, inDt, inThreads);
+  }
+
+  // The pair loop, compiled once per instruction set and picked at run time (kernel_isa.hpp:
+  // GCC function multiversioning; a virtual function cannot be cloned, so compute() forwards).
+  RIGTWIN_KERNEL_CLONES
+  ForceStats compute_forces(ParticleStore& ioP, std::span<const WallRuntime> inWalls, const Vec3& inGravity,
+                            double inDt, int inThreads) {
     const std::size_t nblocks = mBlocks.blocks();
     const auto pos = ioP.positions();
     const auto vel = std::as_const(ioP).velocities();

@@ -3,6 +3,8 @@
 // scene exits 2 naming the file, line and key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -66,6 +68,18 @@ TEST(CliSim, RunPrintsTheJsonSummaryWithUnits) {
   EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "second" / "particles.pvd"));
   EXPECT_TRUE(std::filesystem::is_regular_file(out.path / "second" / "particles_final.vtp"));
   EXPECT_NEAR(j2["stages"][0]["start_time_s"].get<double>(), 0.01, 1e-12);
+}
+
+// A ParaView collection that cannot be written (its name taken by a folder: root cannot write
+// there either) is one line naming the file, exit 2 (issue 19).
+TEST(CliSim, UnwritablePvdIsOneLineNamingThePath) {
+  TempDir out;
+  std::filesystem::create_directories(out.path / "particles.pvd");
+  const CliResult r = run_cli({"-q", "sim", "run", (cData / "sim_small_settle.toml").string(), "--out",
+                               out.path.string(), "--threads", "1"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find((out.path / "particles.pvd").string()), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST(CliSim, CheckValidatesWithoutRunning) {

@@ -4,7 +4,7 @@
 // usage error is one line naming the flag, exit 2.
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <algorithm>
 #include <sstream>
 
 #include "run_cli.hpp"
@@ -12,18 +12,39 @@
 namespace rigtwin::test {
 namespace {
 
+// (No std::regex: GCC 12's -O2 ASan build warns inside it, maybe-uninitialized, under -Werror.)
+bool is_word(const std::string& w) {
+  return !w.empty() && w[0] >= 'a' && w[0] <= 'z' &&
+         std::all_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '-'; });
+}
+
 std::vector<std::string> subcommands(const std::string& help) {
   std::vector<std::string> out;
   const auto at = help.find("\nSubcommands:\n");
   if (at == std::string::npos) return out;
   std::istringstream in(help.substr(at + 14));
-  const std::regex line("^  ([a-z][a-z-]*) +.*");
   for (std::string l; std::getline(in, l);) {
-    std::smatch m;
-    if (std::regex_match(l, m, line)) out.push_back(m[1].str());
-    else if (!l.empty() && l[0] != ' ') break;
+    if (l.rfind("  ", 0) == 0 && l.size() > 2 && l[2] != ' ') {
+      const std::string w = l.substr(2, l.find(' ', 2) - 2);
+      if (is_word(w)) out.push_back(w);
+    } else if (!l.empty() && l[0] != ' ') {
+      break;
+    }
   }
   return out;
+}
+
+/// A flag line shown as TEXT whose name carries a unit: "  --fill-height-mm TEXT ...".
+bool untyped_unit_flag(const std::string& l) {
+  if (l.rfind("  --", 0) != 0) return false;
+  const auto sp = l.find(' ', 2);
+  if (sp == std::string::npos || l.compare(sp + 1, 4, "TEXT") != 0) return false;
+  std::istringstream words(l.substr(4, sp - 4));
+  for (std::string w; std::getline(words, w, '-');) {
+    for (const char* u : {"mm", "hz", "s", "g", "um", "pa", "rpm"})
+      if (w == u) return true;
+  }
+  return false;
 }
 
 TEST(CliHelp, EveryCommandHasAnExampleOfItsOwnFlagsAndTypedValues) {
@@ -50,7 +71,7 @@ TEST(CliHelp, EveryCommandHasAnExampleOfItsOwnFlagsAndTypedValues) {
     words >> w;  // "rigtwin"
     while (words >> w) {
       if (w == "#") break;
-      if (in_path && std::regex_match(w, std::regex("[a-z][a-z-]*"))) target.push_back(w);
+      if (in_path && is_word(w)) target.push_back(w);
       else in_path = false;
       if (w.rfind("--", 0) == 0) flags.push_back(w);
     }
@@ -61,11 +82,7 @@ TEST(CliHelp, EveryCommandHasAnExampleOfItsOwnFlagsAndTypedValues) {
           << name << ": example flag " << f << " is not a flag of its command: " << example;
     }
     std::istringstream lines(r.out);
-    const std::regex untyped("^  (--[a-z0-9-]*-(mm|hz|s|g|um|pa|rpm)(-[xyz])?) TEXT.*");
-    for (std::string l; std::getline(lines, l);) {
-      std::smatch m;
-      EXPECT_FALSE(std::regex_match(l, m, untyped)) << name << ": " << l;
-    }
+    for (std::string l; std::getline(lines, l);) EXPECT_FALSE(untyped_unit_flag(l)) << name << ": " << l;
   }
   EXPECT_GE(seen, 39);  // the root, 13 commands and their subcommands (docs/install.md: man pages)
   const CliResult exp = run_cli({"experiment", "add", "--help"});

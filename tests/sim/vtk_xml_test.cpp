@@ -11,7 +11,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -52,10 +51,15 @@ struct Vtp {
     head = all.substr(0, at);
     data = all.substr(at + mark.size());
   }
+  // (No std::regex: GCC 12's -O2 ASan build warns inside it, maybe-uninitialized, under -Werror.)
   [[nodiscard]] std::string attr(const std::string& element, const std::string& name) const {
-    const std::regex re("<" + element + "[^>]* " + name + "=\"([^\"]*)\"");
-    std::smatch m;
-    return std::regex_search(head, m, re) ? m[1].str() : std::string();
+    const auto at = head.find("<" + element);
+    if (at == std::string::npos) return {};
+    const auto end = head.find('>', at);
+    const auto a = head.find(" " + name + "=\"", at);
+    if (a == std::string::npos || a > end) return {};
+    const auto v = a + name.size() + 3;
+    return head.substr(v, head.find('"', v) - v);
   }
   template <class T>
   [[nodiscard]] std::vector<T> array(const std::string& name) const {
@@ -75,10 +79,16 @@ struct Vtp {
 /// (timestep, file) of a .pvd, in order.
 std::vector<std::pair<double, std::string>> pvd_entries(const fs::path& p) {
   const std::string text = slurp_file(p);
-  const std::regex re("<DataSet timestep=\"([^\"]*)\" group=\"\" part=\"0\" file=\"([^\"]*)\"/>");
+  const std::string ts = "<DataSet timestep=\"", fl = "\" group=\"\" part=\"0\" file=\"";
   std::vector<std::pair<double, std::string>> out;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
-    out.emplace_back(std::stod((*it)[1].str()), (*it)[2].str());
+  for (auto at = text.find(ts); at != std::string::npos; at = text.find(ts, at + 1)) {
+    const auto t0 = at + ts.size();
+    const auto f = text.find(fl, t0);
+    EXPECT_NE(f, std::string::npos) << text.substr(at, 80);
+    if (f == std::string::npos) break;
+    const auto f0 = f + fl.size();
+    out.emplace_back(std::stod(text.substr(t0, f - t0)), text.substr(f0, text.find('"', f0) - f0));
+  }
   return out;
 }
 

@@ -38,16 +38,9 @@ ContainerMotion shifted(const ContainerMotion& m, double t0) {
   return out;
 }
 
-Vec3 wall_displacement(const Simulation& sim, std::string_view name) {
-  for (const WallState& w : sim.walls()) {
-    if (w.spec.name == name) return w.displacement_m;
-  }
-  return {};
-}
-
 double peer_phi(const Simulation& sim, const SceneSpec& s, double dmean) {
   const SphereArrays a = sphere_arrays(sim.particles());
-  const double floor = s.container.floor_z_m + wall_displacement(sim, "floor").z;
+  const double floor = s.container.floor_z_m + detail::wall_displacement(sim, "floor").z;
   const double d = s.measure.peer_diameter_m > 0.0 ? s.measure.peer_diameter_m : dmean;
   return peer_packing_fraction(a.span(), 0.5 * s.container.diameter_m, floor, d).packing_fraction;
 }
@@ -97,8 +90,8 @@ Measurements measure_bed(const Simulation& sim, const SceneSpec& s, double dmean
   Measurements m;
   const SphereArrays a = sphere_arrays(sim.particles());
   if (a.r.empty()) return m;
-  const Vec3 side = wall_displacement(sim, "side");
-  const double floor = s.container.floor_z_m + wall_displacement(sim, "floor").z;
+  const Vec3 side = detail::wall_displacement(sim, "side");
+  const double floor = s.container.floor_z_m + detail::wall_displacement(sim, "floor").z;
   const double rc = 0.5 * s.container.diameter_m;
   const double thick = s.measure.slab_thickness_m > 0.0 ? s.measure.slab_thickness_m : 3.0 * dmean;
   const double margin = s.measure.wall_margin_m > 0.0 ? s.measure.wall_margin_m : 3.0 * dmean;
@@ -145,8 +138,8 @@ RadialProfile measure_radial_profile(const Simulation& sim, const SceneSpec& s, 
   const SphereArrays a = sphere_arrays(sim.particles());
   const double rc = 0.5 * s.container.diameter_m;
   if (a.r.empty()) return RadialProfile{rc, shell_width_m, 0.0, 0.0, {}};
-  const Vec3 side = wall_displacement(sim, "side");
-  const double floor = s.container.floor_z_m + wall_displacement(sim, "floor").z;
+  const Vec3 side = detail::wall_displacement(sim, "side");
+  const double floor = s.container.floor_z_m + detail::wall_displacement(sim, "floor").z;
   std::vector<double> zs(a.z.begin(), a.z.end());
   const auto k = std::min(zs.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(zs.size())));
   std::nth_element(zs.begin(), zs.begin() + static_cast<std::ptrdiff_t>(k), zs.end());

@@ -7,13 +7,6 @@ namespace rigtwin::sim::detail {
 
 namespace {
 
-Vec3 frames_wall_displacement(const Simulation& sim, std::string_view name) {
-  for (const WallState& w : sim.walls()) {
-    if (w.spec.name == name) return w.displacement_m;
-  }
-  return {};
-}
-
 std::string frames_file_name(const char* stem, std::int64_t step, const char* ext) {
   char b[64];
   std::snprintf(b, sizeof b, "%s_%09lld.%s", stem, static_cast<long long>(step), ext);
@@ -27,6 +20,13 @@ bool same_place(const ContainerShape& a, const ContainerShape& b) {
 }
 
 }  // namespace
+
+Vec3 wall_displacement(const Simulation& sim, std::string_view name) {
+  for (const WallState& w : sim.walls()) {
+    if (w.spec.name == name) return w.displacement_m;
+  }
+  return {};
+}
 
 VtkFrames::VtkFrames(std::filesystem::path out_dir, const SceneSpec& scene) : mDir(std::move(out_dir)), mScene(scene) {
   if (mScene.output.vtk_format == VtkFormat::xml) {
@@ -43,8 +43,8 @@ ContainerShape VtkFrames::shape(const Simulation& sim) const {
   c.floor_z_m = mScene.container.floor_z_m;
   c.height_m = mScene.container.height_m;
   c.with_lid = mScene.container.lid;
-  c.displacement_m = frames_wall_displacement(sim, "side");
-  c.floor_displacement_m = frames_wall_displacement(sim, "floor");
+  c.displacement_m = wall_displacement(sim, "side");
+  c.floor_displacement_m = wall_displacement(sim, "floor");
   return c;
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rigtwin/sim/output.hpp"
@@ -16,6 +17,10 @@
 #include "rigtwin/sim/vtk_xml.hpp"
 
 namespace rigtwin::sim::detail {
+
+/// The rigid displacement of the container wall named `name` ("side", "floor", "lid"); zero for
+/// a wall the scene does not have. (The frames' container and the stage runner's measurements.)
+[[nodiscard]] Vec3 wall_displacement(const Simulation& sim, std::string_view name);
 
 class VtkFrames {
  public:

@@ -25,10 +25,11 @@ while IFS= read -r hit; do [ -n "$hit" ] && report "listens: $hit"; done < <(
 # UPDATE, DELETE, ...), concatenated with something. Allowed splices (identifiers, never values):
 #   `+ table +`  a `const char* table` parameter, called with our own table-name literals
 #                (catalog.cpp, experiments.cpp, simulations.cpp);
-#   `cSelect`    a constexpr column list (simulations.cpp); `cPredictionSelect` the same (predictions.cpp);
+#   `cSelect`    a constexpr column list (simulations.cpp); `cPredictionSelect` the same (predictions.cpp),
+#                `cCalibrationSelect` too (calibrations.cpp);
 #   table_export.cpp: the table name is first checked against the file's own sqlite_master;
 #   the PRAGMA user_version of a migration step (our own integer: PRAGMA takes no parameters).
-allowed='\+ table \+|std::string\(cSelect\)|std::string\(cPredictionSelect\)|PRAGMA user_version = " \+ std::to_string\(version \+ 1\)'
+allowed='\+ table \+|std::string\(cSelect\)|std::string\(cPredictionSelect\)|std::string\(cCalibrationSelect\)|PRAGMA user_version = " \+ std::to_string\(version \+ 1\)'
 while IFS= read -r hit; do
   [ -z "$hit" ] && continue
   echo "$hit" | grep -qE "$allowed" && continue

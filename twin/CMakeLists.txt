@@ -5,4 +5,4 @@
 file(GLOB TWIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 rigtwin_add_library(twin SOURCES ${TWIN_SOURCES}
   PUBLIC_DEPS rigtwin::model rigtwin::sim rigtwin::daq rigtwin::db
-  PRIVATE_DEPS spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE_DEPS spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads NLopt::nlopt)

@@ -57,6 +57,7 @@ bool checked_required(const std::string& path, const std::string& name) {
       {"container add", {"--name", "--diameter-mm", "--height-mm"}},
       {"density", {"--mass-g", "--diameter-mm", "--heights-mm"}},
       {"experiment add", {"--powder", "--container", "--mass-g", "--heights-before-mm"}},
+      {"calibrate", {"--params", "--budget"}},
       {"motor", {"--frequency-hz"}},
       {"powder add", {"--name", "--material"}}};
   const auto it = cRequired.find(path);
@@ -122,6 +123,15 @@ const std::map<std::string, std::string>& command_examples() {
       {"sweep",
        "rigtwin sweep --db lab.db --powder iron30 --container jar30 --amplitudes-mm 0.3,0.5 --frequencies-hz "
        "5,10,15,20,25,30,35 --jobs 2"},
+      {"calibrate",
+       "rigtwin calibrate --db lab.db --experiments 3,5,11 --params friction,rolling_friction --budget 36 --jobs 2 "
+       "--json"},
+      {"calibrate list", "rigtwin calibrate list --db lab.db --json"},
+      {"calibrate show", "rigtwin calibrate show 1 --db lab.db --json"},
+      {"calibrate activate", "rigtwin calibrate activate 1 --db lab.db"},
+      {"optimize",
+       "rigtwin optimize --db lab.db --powder iron30 --container jar30 --amplitudes-mm 0.1:0.5 --frequencies-hz 5:35 "
+       "--budget 17 --jobs 2 --json"},
       {"report", "rigtwin report --db lab.db --out report.html"},
       {"export", "rigtwin export series --db lab.db --simulation 12 --out series-12.csv"},
       {"export experiments", "rigtwin export experiments --db lab.db --out experiments.csv"},

@@ -55,6 +55,33 @@ double require_non_negative(double value, std::string_view flag) {
   return value;
 }
 
+std::pair<double, double> parse_range(std::string_view text, std::string_view flag) {
+  const std::size_t colon = text.find(':');
+  if (colon == std::string_view::npos || text.find(':', colon + 1) != std::string_view::npos) {
+    throw InputError(std::string(flag), "expected LO:HI, got '" + std::string(text) + "'");
+  }
+  const double lo = parse_number(text.substr(0, colon), flag);
+  const double hi = parse_number(text.substr(colon + 1), flag);
+  if (!(lo < hi)) throw InputError(std::string(flag), "expected LO < HI, got '" + std::string(text) + "'");
+  return {lo, hi};
+}
+
+std::vector<std::string> split_names(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (const char ch : text + ",") {
+    if (ch == ',' || ch == ' ') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  return out;
+}
+
+std::string error_message_of(const InputError& e) { return std::string(e.what()).substr(e.where().size() + 2); }
+
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
 
 }  // namespace rigtwin::app

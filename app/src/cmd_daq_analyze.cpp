@@ -153,20 +153,6 @@ std::int64_t parse_run_id(const std::string& text) {
   return static_cast<std::int64_t>(id);
 }
 
-std::vector<std::string> split_names(const std::string& text) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char ch : text + ",") {
-    if (ch == ',' || ch == ' ') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += ch;
-    }
-  }
-  return out;
-}
-
 void run_analyze(const AnalyzeArgs& a) {
   if (a.log.empty() == a.run.empty()) {
     throw InputError("--log", "give either --log FILE or --db FILE --run ID");

@@ -36,7 +36,6 @@ struct ExperimentArgs {
   bool json = false;
 };
 
-std::string message_of(const InputError& e) { return std::string(e.what()).substr(e.where().size() + 2); }
 
 /// db field name -> the flag it came from ("heights_before_m[3]" -> "--heights-before-mm[3]").
 std::string flag_for(const std::string& field) {
@@ -165,7 +164,7 @@ void run_add(const ExperimentArgs& a) {
     try {
       id = db::add_experiment(conn, in);
     } catch (const InputError& e) {
-      throw InputError(flag_for(e.where()), message_of(e));
+      throw InputError(flag_for(e.where()), error_message_of(e));
     }
     const auto e = db::get_experiment(conn, id);
     if (a.json) print_json(to_json(e));
@@ -205,7 +204,7 @@ void run_show(const ExperimentArgs& a) {
     try {
       e = db::get_experiment(conn, id);
     } catch (const InputError& err) {
-      throw InputError("ID", message_of(err));
+      throw InputError("ID", error_message_of(err));
     }
     if (a.json) print_json(to_json(e));
     else print_text(e);
@@ -221,7 +220,7 @@ void run_export(const ExperimentArgs& a) {
       try {
         (void)db::get_experiment(conn, id);
       } catch (const InputError& err) {
-        throw InputError("--id", message_of(err));
+        throw InputError("--id", error_message_of(err));
       }
     }
     if (a.out.empty() || a.out == "-") {

@@ -24,8 +24,6 @@ struct PowderArgs {
   bool json = false;
 };
 
-std::string message_of(const InputError& e) { return std::string(e.what()).substr(e.where().size() + 2); }
-
 double required_um(const std::string& text, const char* flag, const std::string& why) {
   if (text.empty()) throw InputError(flag, "required for " + why);
   return require_positive(parse_number(text, flag), flag) * 1e-6;
@@ -113,10 +111,10 @@ void run_add(const PowderArgs& a) {
     } catch (const InputError& e) {
       // db field names -> the flags they came from.
       const std::string& w = e.where();
-      if (w == "powder.name") throw InputError("--name", message_of(e));
+      if (w == "powder.name") throw InputError("--name", error_message_of(e));
       if (w.starts_with("psd") || w.starts_with("diameter") || w.starts_with("cumulative"))
-        throw InputError(p.psd_kind == db::PsdKind::measured ? "--table-um/--table-percent" : "--psd", message_of(e));
-      if (w == "--material" || w.find("material") != std::string::npos) throw InputError("--material", message_of(e));
+        throw InputError(p.psd_kind == db::PsdKind::measured ? "--table-um/--table-percent" : "--psd", error_message_of(e));
+      if (w == "--material" || w.find("material") != std::string::npos) throw InputError("--material", error_message_of(e));
       throw;
     }
     p = *db::find_powder(conn, std::to_string(p.id));

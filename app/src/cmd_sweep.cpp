@@ -26,6 +26,7 @@ struct SweepArgs {
   int jobs = 1;
   bool json = false;
   TwinCliArgs size;
+  std::string calibration = "active";
 };
 
 struct Point {
@@ -59,13 +60,13 @@ void run_sweep(const SweepArgs& a) {
     if (axes.find(c) == std::string::npos) axes += c;
   }
   if (axes.empty()) throw InputError("--axes", "give at least one axis");
-  const twin::TwinOptions o = make_twin_options(a.size);
+  twin::TwinOptions o = make_twin_options(a.size);
   const twin::TwinContext ctx = make_twin_context(a.db, 1);
   FlagNames flags = twin_flag_names();
   flags.emplace_back("fill", "--fill-height-mm");
   db::Powder powder;
   db::Container container;
-  std::string series;
+  std::string series, calibration_used;
   std::vector<Point> points;
   std::vector<twin::TwinRunOutcome> outcomes;
   twin::SettledBedHandle bed;
@@ -77,6 +78,8 @@ void run_sweep(const SweepArgs& a) {
     if (!c) throw InputError("--container", fmt::format("container '{}' not found (see `rigtwin container list`)", a.container));
     powder = *p;
     container = *c;
+    calibration_used = apply_calibration(conn, powder, a.calibration, o);
+    if (!calibration_used.empty()) spdlog::info("contact parameters from {}", calibration_used);
     const twin::TwinBed plan = twin::plan_shared_bed(conn, ctx, powder, container, o, explicit_fill(a));
     series = a.name.empty() ? fmt::format("sweep {} in {}", powder.name, container.name) : a.name;
     bed = twin::ensure_settled_bed(conn, ctx, powder, container, plan, o);
@@ -125,7 +128,8 @@ void run_sweep(const SweepArgs& a) {
   if (a.json) {
     nlohmann::json j{{"series_name", series}, {"powder", powder.name}, {"container", container.name},
                      {"axes", axes}, {"points_total", points.size()}, {"points_skipped", skipped},
-                     {"settled_bed", bed.checkpoint_path}};
+                     {"settled_bed", bed.checkpoint_path},
+                     {"calibration_id", o.calibration_id > 0 ? nlohmann::json(o.calibration_id) : nlohmann::json()}};
     nlohmann::json arr = nlohmann::json::array();
     for (const Point& pt : points) {
       auto s = simulation_json(pt.outcome.record, pt.outcome.reused);
@@ -141,6 +145,8 @@ void run_sweep(const SweepArgs& a) {
   }
   std::cout << fmt::format("sweep '{}': {} points ({} reused), axes {}, settled bed {}\n", series, points.size(), skipped,
                            axes, bed.checkpoint_path);
+  std::cout << "contact parameters: " << (calibration_used.empty() ? std::string("the material's own (no calibration)")
+                                                                   : calibration_used) << "\n";
   std::cout << fmt::format("{:>6} {:>8} {:>8} {:>7} {:>7} {:>7} {:>9} {:>8}\n", "A_mm", "f_hz", "gamma", "A", "B", "C",
                            "bulk_eq8", "sim_id");
   for (const Point& pt : points) {
@@ -173,6 +179,7 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option("--fill-height-mm", a->fill_height_mm, "bed height before vibration (default: the experiments')");
   cmd->add_option("--initial-density", a->initial_density, "Eq. 8 density before vibration (default: the experiments')");
   add_twin_size_options(cmd, a->size);
+  add_calibration_option(cmd, a->calibration);
   cmd->add_flag("--json", a->json, "print JSON (keys carry units)");
   cmd->callback([a] { run_sweep(*a); });
 }

@@ -33,6 +33,7 @@ struct TwinArgs {
   bool json = false;
   TwinCliArgs size;
   std::string kind, series;
+  std::string calibration = "active";
 };
 
 void run_twin_command(const TwinArgs& a) {
@@ -58,6 +59,18 @@ void run_twin_command(const TwinArgs& a) {
   twin::ExperimentTwin t;
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);  // writable where the file allows (read-only: the store fails)
+    // The experiment's powder's calibration (a missing experiment is twin_experiment's error).
+    std::optional<db::Experiment> e;
+    try {
+      e = db::get_experiment(conn, a.experiment);
+    } catch (const InputError&) {
+    }
+    if (e) {
+      if (const auto powder = db::find_powder(conn, std::to_string(e->powder_id))) {
+        const std::string used = apply_calibration(conn, *powder, a.calibration, o);
+        if (!used.empty()) spdlog::info("contact parameters from {}", used);
+      }
+    }
     t = twin::twin_experiment(conn, ctx, a.experiment, o, req);
   }, twin_flag_names());
   const db::PredictionRecord& p = t.prediction.record;
@@ -133,6 +146,7 @@ void add_twin_command(CLI::App& root) {
                                                  "experiment's stored one");
   add_twin_size_options(run, a->size);
   add_twin_drive_option(run, a->size);
+  add_calibration_option(run, a->calibration);
   run->add_flag("--json", a->json, "print JSON (keys carry units)");
   run->callback([a] { run_twin_command(*a); });
   auto* list = cmd->add_subcommand("list", "stored simulations (twins, sweep points, settled beds)");

@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   rigtwin::app::add_sim_command(root);
   rigtwin::app::add_twin_command(root);
   rigtwin::app::add_sweep_command(root);
+  rigtwin::app::add_calibrate_command(root);
+  rigtwin::app::add_optimize_command(root);
   rigtwin::app::add_report_command(root);
   rigtwin::app::add_export_command(root);
   rigtwin::app::add_demo_command(root);

@@ -2,9 +2,11 @@
 #include "twin_cli.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include "rigtwin/model/error.hpp"
@@ -36,7 +38,7 @@ void add_twin_size_options(CLI::App* cmd, TwinCliArgs& a) {
                   "scatter")
       ->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--dt-s", a.dt_s, "time step (s), or auto: the smallest particle falling from the top of the "
-                                    "insertion moves 0.09 of its radius per step; the modulus is softened to 0.25 "
+                                    "insertion moves 0.044 of its radius per step; the modulus is softened to 0.25 "
                                     "Rayleigh times at the step")
       ->capture_default_str();
   cmd->add_option("--seed", a.seed, "seed of the particle sizes and insertion")->capture_default_str();
@@ -208,6 +210,49 @@ std::string simulation_text(const db::SimulationRecord& r, bool reused) {
                      *conv > 0.5 ? "settled by the stop rule" : "stopped at the cap (not settled)");
   }
   return s;
+}
+
+void add_calibration_option(CLI::App* cmd, std::string& choice) {
+  cmd->add_option("--calibration", choice, "contact parameters: active (the powder's active calibration, "
+                                           "`rigtwin calibrate`; the material's own where it has none), none (the "
+                                           "material's own) or a calibration id")
+      ->capture_default_str();
+}
+
+std::string apply_calibration(db::Connection& conn, const db::Powder& powder, const std::string& choice,
+                              twin::TwinOptions& o) {
+  std::optional<db::CalibrationRecord> cal;
+  if (choice == "none") return {};
+  if (choice == "active") {
+    cal = db::active_calibration(conn, powder.id);
+    if (!cal) return {};
+  } else {
+    char* end = nullptr;
+    const long long id = std::strtoll(choice.c_str(), &end, 10);
+    if (choice.empty() || *end != '\0' || id <= 0) {
+      throw InputError("--calibration", fmt::format("expected active, none or a calibration id, got '{}'", choice));
+    }
+    try {
+      cal = db::get_calibration(conn, id);
+    } catch (const InputError&) {
+      throw InputError("--calibration", fmt::format("calibration {} not found (see `rigtwin calibrate list`)", id));
+    }
+    if (cal->powder_id != powder.id) {
+      throw InputError("--calibration", fmt::format("calibration {} is of another powder (id {}), not '{}'", id,
+                                                    cal->powder_id, powder.name));
+    }
+  }
+  std::vector<std::string> parts;
+  for (const db::CalibrationParameterRow& p : cal->parameters) {
+    if (p.name == "friction") o.contact.friction = p.mean;
+    else if (p.name == "rolling_friction") o.contact.rolling_friction = p.mean;
+    else if (p.name == "surface_energy") o.contact.surface_energy_j_m2 = p.mean;
+    else if (p.name == "restitution") o.contact.restitution = p.mean;
+    parts.push_back(fmt::format("{} {:.4g}", p.name, p.mean));
+  }
+  o.calibration_id = cal->id;
+  return fmt::format("calibration {} of powder '{}' ({}; posterior means)", cal->id, powder.name,
+                     fmt::join(parts, ", "));
 }
 
 }  // namespace rigtwin::app

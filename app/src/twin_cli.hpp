@@ -9,6 +9,8 @@
 #include <string>
 
 #include "db_cli.hpp"
+#include "rigtwin/db/calibrations.hpp"
+#include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/predictions.hpp"
 #include "rigtwin/db/simulations.hpp"
 #include "rigtwin/twin/context.hpp"
@@ -61,6 +63,13 @@ class ProgressLine {
 /// "u_replicas", "u_extrapolation", "raw_packing_density_bulk_eq8", "correction",
 /// "extrapolated_to_s", "law", "replicas", "converged", "particles", "replica_values" [...]}.
 [[nodiscard]] nlohmann::json prediction_json(const db::PredictionRecord& record, bool reused);
+/// --calibration active|none|ID (`twin run`, `sweep`, `optimize`): which contact parameters.
+void add_calibration_option(CLI::App* cmd, std::string& choice);
+/// Puts the chosen calibration's posterior means into o.contact (and its id into
+/// o.calibration_id); returns the line that says which calibration was used, empty for none.
+/// Throws InputError("--calibration", ...) for a bad choice or another powder's calibration.
+std::string apply_calibration(db::Connection& conn, const db::Powder& powder, const std::string& choice,
+                              twin::TwinOptions& o);
 /// One text line per result.
 [[nodiscard]] std::string simulation_text(const db::SimulationRecord& record, bool reused);
 

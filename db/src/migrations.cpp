@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 7> cMigrations = {
+constexpr std::array<std::string_view, 8> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -275,6 +275,48 @@ CREATE TABLE twin_prediction_replicas (
 ALTER TABLE twin_predictions ADD COLUMN size_error REAL;
 ALTER TABLE twin_predictions ADD COLUMN size_error_u REAL CHECK (size_error_u >= 0);
 ALTER TABLE twin_predictions ADD COLUMN u_size REAL CHECK (u_size >= 0);
+)sql",
+    // 7 -> 8: the twin's calibrations (issue 15 "Calibrate the twin"): the posterior of the
+    // contact parameters fitted to a powder's experiments, the fit of each experiment and the
+    // predictions used; at most one active calibration per powder (the partial unique index).
+    R"sql(
+CREATE TABLE twin_calibrations (
+  id INTEGER PRIMARY KEY,
+  powder_id INTEGER NOT NULL REFERENCES powders(id),
+  created_at TEXT NOT NULL,
+  code_version TEXT NOT NULL CHECK (length(code_version) > 0),
+  status TEXT NOT NULL CHECK (status IN ('complete', 'budget')),
+  active INTEGER NOT NULL DEFAULT 0 CHECK (active IN (0, 1)),
+  summary_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(summary_json))
+);
+CREATE UNIQUE INDEX twin_calibrations_one_active ON twin_calibrations(powder_id) WHERE active = 1;
+CREATE TABLE twin_calibration_parameters (
+  calibration_id INTEGER NOT NULL REFERENCES twin_calibrations(id) ON DELETE CASCADE,
+  name TEXT NOT NULL CHECK (name IN ('friction', 'rolling_friction', 'surface_energy', 'restitution')),
+  unit TEXT NOT NULL,
+  prior_lo REAL NOT NULL,
+  prior_hi REAL NOT NULL CHECK (prior_hi > prior_lo),
+  mean REAL NOT NULL,
+  sd REAL NOT NULL CHECK (sd >= 0),
+  ci68_lo REAL NOT NULL, ci68_hi REAL NOT NULL,
+  ci95_lo REAL NOT NULL, ci95_hi REAL NOT NULL,
+  PRIMARY KEY (calibration_id, name)
+);
+CREATE TABLE twin_calibration_experiments (
+  calibration_id INTEGER NOT NULL REFERENCES twin_calibrations(id) ON DELETE CASCADE,
+  experiment_id INTEGER NOT NULL REFERENCES experiments(id),
+  measured REAL NOT NULL,
+  measured_u REAL NOT NULL CHECK (measured_u >= 0),
+  calibrated REAL NOT NULL,
+  calibrated_u REAL NOT NULL CHECK (calibrated_u >= 0),
+  residual_z REAL NOT NULL,
+  PRIMARY KEY (calibration_id, experiment_id)
+);
+CREATE TABLE twin_calibration_predictions (
+  calibration_id INTEGER NOT NULL REFERENCES twin_calibrations(id) ON DELETE CASCADE,
+  prediction_id INTEGER NOT NULL REFERENCES twin_predictions(id),
+  PRIMARY KEY (calibration_id, prediction_id)
+);
 )sql",
 };
 

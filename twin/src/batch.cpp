@@ -27,7 +27,7 @@ std::vector<TwinRunOutcome> run_batch(db::Connection& conn, const TwinContext& c
   runs.reserve(items.size());
   std::vector<std::size_t> queue;  // indices still to run
   for (std::size_t i = 0; i < items.size(); ++i) {
-    runs.push_back(prepare_run(ctx, *items[i].bed, o, items[i].request));
+    runs.push_back(prepare_run(ctx, *items[i].bed, items[i].options ? *items[i].options : o, items[i].request));
     if (std::optional<TwinRunOutcome> stored = find_stored_run(conn, runs.back())) {
       outcomes[i] = std::move(*stored);
     } else {
@@ -58,7 +58,7 @@ std::vector<TwinRunOutcome> run_batch(db::Connection& conn, const TwinContext& c
     for (std::size_t k = next++; k < queue.size(); k = next++) {
       const std::size_t i = queue[k];
       try {
-        db::SimulationRecord record = simulate_run(ctx, *items[i].bed, o, runs[i], [&](double f, double) {
+        db::SimulationRecord record = simulate_run(ctx, *items[i].bed, items[i].options ? *items[i].options : o, runs[i], [&](double f, double) {
           const std::lock_guard lock(mutex);
           fraction[i] = std::min(f, 0.999);  // 1 only once stored
           report();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <map>
 #include <exception>
 #include <filesystem>
 #include <thread>
@@ -108,25 +109,33 @@ SettledBedHandle ensure_settled_bed(db::Connection& conn, const TwinContext& ctx
 }
 
 std::vector<SettledBedHandle> ensure_settled_beds(db::Connection& conn, const TwinContext& ctx,
-                                                  const db::Powder& powder, const db::Container& container,
-                                                  const TwinBed& bed, const std::vector<TwinOptions>& options,
-                                                  int jobs) {
+                                                  const std::vector<BedRequest>& requests, int jobs) {
   std::vector<std::variant<SettledBedHandle, BedJob>> found;
-  found.reserve(options.size());
+  found.reserve(requests.size());
   std::vector<std::size_t> todo;
-  for (std::size_t k = 0; k < options.size(); ++k) {
-    found.push_back(find_bed(conn, ctx, bed, options[k]));
-    if (std::holds_alternative<BedJob>(found.back())) todo.push_back(k);
+  // A bed asked for twice (two experiments of one powder and container) is settled once: the
+  // later request waits for the first one's record.
+  std::map<std::string, std::size_t> first_of_hash;
+  std::vector<std::optional<std::size_t>> same_as(requests.size());
+  for (std::size_t k = 0; k < requests.size(); ++k) {
+    const BedRequest& r = requests[k];
+    found.push_back(find_bed(conn, ctx, *r.bed, r.options));
+    if (const auto* job = std::get_if<BedJob>(&found.back())) {
+      const auto [it, fresh] = first_of_hash.emplace(job->hash, k);
+      if (fresh) todo.push_back(k);
+      else same_as[k] = it->second;
+    }
   }
   // The settles at once (threads, each its own DEM run); the database only before and after.
-  std::vector<std::optional<sim::RunReport>> reports(options.size());
-  std::vector<std::exception_ptr> errors(options.size());
+  std::vector<std::optional<sim::RunReport>> reports(requests.size());
+  std::vector<std::exception_ptr> errors(requests.size());
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t q = next++; q < todo.size(); q = next++) {
       const std::size_t k = todo[q];
       try {
-        reports[k] = settle(ctx, powder, container, bed, std::get<BedJob>(found[k]));
+        reports[k] = settle(ctx, *requests[k].powder, *requests[k].container, *requests[k].bed,
+                            std::get<BedJob>(found[k]));
       } catch (...) {
         errors[k] = std::current_exception();
       }
@@ -141,19 +150,41 @@ std::vector<SettledBedHandle> ensure_settled_beds(db::Connection& conn, const Tw
     for (auto& t : pool) t.join();
   }
   // Every finished settle is recorded before the first error is rethrown: no work is lost.
-  std::vector<SettledBedHandle> out;
+  std::vector<std::optional<SettledBedHandle>> out(requests.size());
   std::exception_ptr first;
-  for (std::size_t k = 0; k < options.size(); ++k) {
+  for (std::size_t k = 0; k < requests.size(); ++k) {
+    const BedRequest& r = requests[k];
     if (auto* h = std::get_if<SettledBedHandle>(&found[k])) {
-      out.push_back(*h);
+      out[k] = *h;
+    } else if (same_as[k]) {
+      if (out[*same_as[k]]) {
+        out[k] = *out[*same_as[k]];
+        out[k]->reused = true;
+        out[k]->bed = *r.bed;
+      } else if (!first) {
+        first = errors[*same_as[k]];
+      }
     } else if (reports[k]) {
-      out.push_back(record_bed(conn, ctx, powder, container, bed, options[k], std::get<BedJob>(found[k]), *reports[k]));
+      out[k] = record_bed(conn, ctx, *r.powder, *r.container, *r.bed, r.options, std::get<BedJob>(found[k]), *reports[k]);
     } else if (!first) {
       first = errors[k];
     }
   }
   if (first) std::rethrow_exception(first);
-  return out;
+  std::vector<SettledBedHandle> beds;
+  beds.reserve(out.size());
+  for (auto& h : out) beds.push_back(std::move(*h));
+  return beds;
+}
+
+std::vector<SettledBedHandle> ensure_settled_beds(db::Connection& conn, const TwinContext& ctx,
+                                                  const db::Powder& powder, const db::Container& container,
+                                                  const TwinBed& bed, const std::vector<TwinOptions>& options,
+                                                  int jobs) {
+  std::vector<BedRequest> requests;
+  requests.reserve(options.size());
+  for (const TwinOptions& o : options) requests.push_back({&powder, &container, &bed, o});
+  return ensure_settled_beds(conn, ctx, requests, jobs);
 }
 
 TwinBed plan_shared_bed(db::Connection& conn, const TwinContext& ctx, const db::Powder& powder,

@@ -12,9 +12,22 @@
 
 namespace rigtwin::twin {
 
-ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std::int64_t experiment_id,
-                               const TwinOptions& o, const PredictionRequest& req) {
+namespace {
+
+/// An experiment's twin ready to settle and run: checked inputs, plan, request, duration.
+struct PreparedTwin {
   ExperimentTwin t;
+  TwinOptions options;
+  double duration_s = 0.0;
+  TwinBed plan;
+  TwinRunRequest request;
+};
+
+PreparedTwin prepare_twin(db::Connection& conn, const TwinContext& ctx, std::int64_t experiment_id,
+                          const TwinOptions& o, const PredictionRequest& req) {
+  PreparedTwin pt;
+  pt.options = o;
+  ExperimentTwin& t = pt.t;
   if (o.replicas < 1) {
     throw TwinError(Subject::replicas, fmt::format("a prediction needs at least 1 replica (3 or more for an error "
                                                    "bar from the beds' scatter), got {}",
@@ -27,12 +40,12 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
     throw TwinError(Subject::experiment,
                     fmt::format("experiment {} not found (see `rigtwin experiment list`)", experiment_id));
   }
-  const double duration_s = req.duration_s.value_or(t.experiment.vibration_duration_s);
-  if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
+  pt.duration_s = req.duration_s.value_or(t.experiment.vibration_duration_s);
+  if (!(pt.duration_s > 0.0) || !std::isfinite(pt.duration_s)) {
     throw TwinError(Subject::duration,
                     fmt::format("experiment {} has no vibration duration stored (got {:g} s); the prediction "
                                 "extrapolates to it: give it with --duration-s",
-                                experiment_id, duration_s));
+                                experiment_id, pt.duration_s));
   }
   const auto powder = db::find_powder(conn, std::to_string(t.experiment.powder_id));
   const auto container = db::find_container(conn, std::to_string(t.experiment.container_id));
@@ -63,12 +76,12 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
                                   cMinFitReadings, length_s, o.cycles, f_min, o.max_vibration_s, readings));
     }
   }
-  const TwinBed plan = plan_shared_bed(conn, ctx, t.powder, t.container, o);
+  pt.plan = plan_shared_bed(conn, ctx, t.powder, t.container, o);
   for (const TwinAxis& a : axes) {
     spdlog::info("experiment {}: {} axis A = {:.4f} mm, f = {:.3f} Hz, phi = {:+.3f} rad (sensor run {})", experiment_id,
                  a.axis, a.amplitude_m * 1e3, a.frequency_hz, a.phase_rad, t.sensor_run_id);
   }
-  TwinRunRequest q;
+  TwinRunRequest& q = pt.request;
   q.kind = db::SimulationKind::twin;
   q.experiment_id = experiment_id;
   q.powder_id = t.powder.id;
@@ -77,31 +90,73 @@ ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std
   if (o.drive == Drive::series) q.traces = mv.traces();
   // Checked before any bed is settled: the vibration scene (the cap against the stop rule's
   // window; for the series drive, that every moving channel can be replayed).
-  (void)vibrate_scene(plan, o, ctx.base_dir, "settled.ckpt", axes, q.traces);
-  // One bed per replica (its own insertion seed), settled once and reused.
-  std::vector<TwinOptions> per_replica;
-  for (int k = 0; k < o.replicas; ++k) {
-    per_replica.push_back(o);
-    per_replica.back().replica = k;
+  (void)vibrate_scene(pt.plan, o, ctx.base_dir, "settled.ckpt", axes, q.traces);
+  return pt;
+}
+
+}  // namespace
+
+std::vector<ExperimentTwin> twin_experiments(db::Connection& conn, const TwinContext& ctx,
+                                             const std::vector<ExperimentTwinJob>& jobs, const PredictionRequest& req) {
+  // Every input of every job is checked before anything is settled or run.
+  std::vector<PreparedTwin> prepared;
+  prepared.reserve(jobs.size());
+  for (const ExperimentTwinJob& j : jobs) prepared.push_back(prepare_twin(conn, ctx, j.experiment_id, j.options, req));
+  // One bed per replica (its own insertion seed), settled once and reused; all of them at once.
+  std::vector<BedRequest> beds;
+  for (const PreparedTwin& pt : prepared) {
+    for (int k = 0; k < pt.options.replicas; ++k) {
+      beds.push_back({&pt.t.powder, &pt.t.container, &pt.plan, pt.options});
+      beds.back().options.replica = k;
+    }
   }
-  t.beds = ensure_settled_beds(conn, ctx, t.powder, t.container, plan, per_replica, req.jobs);
+  const std::vector<SettledBedHandle> handles = ensure_settled_beds(conn, ctx, beds, req.jobs);
+  std::size_t h = 0;
+  for (PreparedTwin& pt : prepared) {
+    for (int k = 0; k < pt.options.replicas; ++k) pt.t.beds.push_back(handles[h++]);
+  }
   std::vector<BatchRun> items;
-  for (const SettledBedHandle& b : t.beds) items.push_back({&b, q});
+  for (const PreparedTwin& pt : prepared) {
+    for (const SettledBedHandle& b : pt.t.beds) items.push_back({&b, pt.request, &pt.options});
+  }
   BatchOptions batch;
   batch.jobs = req.jobs;
   if (req.on_progress) batch.on_progress = [&](const BatchProgress& p) { req.on_progress(p.fraction, p.elapsed_s); };
-  t.runs = run_batch(conn, ctx, o, items, batch);
-  std::vector<db::SimulationRecord> records;
-  for (TwinRunOutcome& r : t.runs) {
-    if (r.reused) r.record = db::get_simulation(conn, r.simulation_id, true);  // stored runs come back without series
-    records.push_back(r.record);
+  std::vector<TwinRunOutcome> runs = run_batch(conn, ctx, prepared.front().options, items, batch);
+  std::vector<ExperimentTwin> out;
+  std::size_t r = 0;
+  for (PreparedTwin& pt : prepared) {
+    ExperimentTwin& t = pt.t;
+    std::vector<db::SimulationRecord> records;
+    for (int k = 0; k < pt.options.replicas; ++k, ++r) {
+      TwinRunOutcome& run = runs[r];
+      if (run.reused) run.record = db::get_simulation(conn, run.simulation_id, true);  // stored runs come back without series
+      records.push_back(run.record);
+      t.runs.push_back(run);
+    }
+    t.bed = t.beds.front();
+    t.run = t.runs.front();
+    try {
+      t.prediction = predict(records, pt.duration_s, t.experiment.id, ctx.code_version, pt.options.container_correction);
+    } catch (const TwinError& e) {
+      if (!req.fallback_to_last_reading || e.subject() != Subject::stop_rule) throw;
+      t.fallback = last_reading(records, pt.options.container_correction, e.message());
+      if (!t.fallback) throw;
+      spdlog::warn("experiment {}: {}", t.experiment.id, t.fallback->note);
+      out.push_back(std::move(t));
+      continue;
+    }
+    store_prediction(conn, t.prediction);
+    spdlog::info("experiment {}: {}", t.experiment.id, prediction_line(t.prediction.record));
+    out.push_back(std::move(t));
   }
-  t.bed = t.beds.front();
-  t.run = t.runs.front();
-  t.prediction = predict(records, duration_s, experiment_id, ctx.code_version, o.container_correction);
-  store_prediction(conn, t.prediction);
-  spdlog::info("experiment {}: {}", experiment_id, prediction_line(t.prediction.record));
-  return t;
+  return out;
+}
+
+ExperimentTwin twin_experiment(db::Connection& conn, const TwinContext& ctx, std::int64_t experiment_id,
+                               const TwinOptions& o, const PredictionRequest& req) {
+  std::vector<ExperimentTwin> one = twin_experiments(conn, ctx, {{experiment_id, o}}, req);
+  return std::move(one.front());
 }
 
 }  // namespace rigtwin::twin

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "rigtwin/twin/error.hpp"
+#include "rigtwin/twin/seed_mix.hpp"
 #include "rigtwin/model/material.hpp"
 #include "rigtwin/model/measuring_positions.hpp"
 #include "rigtwin/model/number_text.hpp"
@@ -26,7 +27,7 @@ constexpr double cRayleighFraction = 0.25;
 
 /// The DEM material of the powder: the base scene's first, else the catalogue's entry for the
 /// powder's material key (one record, sim/catalogue_material.hpp).
-sim::MaterialProps material_for(const db::Powder& p, const TwinOptions& o) {
+sim::MaterialProps catalogue_or_base_material(const db::Powder& p, const TwinOptions& o) {
   if (o.base) {
     if (o.base->materials.empty()) throw TwinError(Subject::base_scene, "the base scene has no [[materials]]");
     return o.base->materials.front();
@@ -40,16 +41,22 @@ sim::MaterialProps material_for(const db::Powder& p, const TwinOptions& o) {
   }
 }
 
+/// That material with TwinOptions::contact in place of its own contact parameters.
+sim::MaterialProps material_for(const db::Powder& p, const TwinOptions& o) {
+  sim::MaterialProps m = catalogue_or_base_material(p, o);
+  const ContactParameters& c = o.contact;
+  if (c.friction) m.friction = *c.friction;
+  if (c.rolling_friction) m.rolling_friction = *c.rolling_friction;
+  if (c.surface_energy_j_m2) m.surface_energy_j_m2 = *c.surface_energy_j_m2;
+  if (c.restitution) m.restitution = *c.restitution;
+  return m;
+}
+
 }  // namespace
 
 std::uint64_t replica_seed(std::uint64_t seed, int replica) noexcept {
   if (replica <= 0) return seed;
-  // splitmix64 (Steele, Lea & Flood, OOPSLA 2014) of seed + replica: neighbouring replicas get
-  // unrelated seeds, and a seed never maps onto another replica's.
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(replica);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return mix_seed(seed, static_cast<std::uint64_t>(replica));
 }
 
 double stored_value(double v) {
@@ -207,6 +214,13 @@ TwinBed plan_twin_bed(const db::Powder& p, const db::Container& c, double fill_h
                                   "times of the smallest particle ({:.1f} um); surface energy {:.3g} -> {:.3g} J/m2",
                                   m.youngs_modulus_pa, b.youngs_modulus_pa, dt_s, b.d_min_m * 1e6,
                                   m.surface_energy_j_m2, b.surface_energy_j_m2));
+  }
+  if (!o.contact.empty()) {
+    b.notes.push_back(fmt::format("contact parameters {}: sliding friction {:.4g}, rolling friction {:.4g}, surface "
+                                  "energy {:.4g} J/m2, restitution {:.4g}",
+                                  o.calibration_id > 0 ? fmt::format("from calibration {}", o.calibration_id)
+                                                       : std::string("given"),
+                                  m.friction, m.rolling_friction, m.surface_energy_j_m2, m.restitution));
   }
   b.material = m;
   b.material.name = m.name + "-twin";

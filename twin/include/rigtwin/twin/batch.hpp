@@ -34,6 +34,9 @@ struct BatchOptions {
 struct BatchRun {
   const SettledBedHandle* bed = nullptr;
   TwinRunRequest request;
+  /// This run's own options (a calibration's runs differ in their contact parameters); nullptr:
+  /// the batch's.
+  const TwinOptions* options = nullptr;
 };
 
 /// Outcomes in the order of `runs`.

@@ -54,4 +54,18 @@ struct BedFill {
                                                                 const db::Container& inContainer, const TwinBed& inBed,
                                                                 const std::vector<TwinOptions>& inOptions, int inJobs);
 
+/// One bed of ensure_settled_beds' general form: a plan under its options (pointers: the caller
+/// keeps them alive for the call).
+struct BedRequest {
+  const db::Powder* powder = nullptr;
+  const db::Container* container = nullptr;
+  const TwinBed* bed = nullptr;
+  TwinOptions options;
+};
+/// ensure_settled_beds for beds of several plans at once (a calibration's design points, each
+/// its contact parameters, for several experiments); a bed asked for twice is settled once.
+/// Handles in the order of `requests`.
+[[nodiscard]] std::vector<SettledBedHandle> ensure_settled_beds(db::Connection& ioDb, const TwinContext& inCtx,
+                                                                const std::vector<BedRequest>& inRequests, int inJobs);
+
 }  // namespace rigtwin::twin

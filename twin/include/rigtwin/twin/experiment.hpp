@@ -8,6 +8,7 @@
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/sqlite.hpp"
 #include "rigtwin/twin/bed.hpp"
+#include "rigtwin/twin/point_prediction.hpp"
 #include "rigtwin/twin/prediction.hpp"
 #include "rigtwin/twin/run.hpp"
 
@@ -22,7 +23,10 @@ struct ExperimentTwin {
   TwinRunOutcome run;     ///< replica 0's (runs[0])
   std::vector<SettledBedHandle> beds;  ///< one per replica
   std::vector<TwinRunOutcome> runs;    ///< one per replica, with their series
-  TwinPrediction prediction;           ///< stored
+  TwinPrediction prediction;           ///< stored (id 0 when `fallback` holds instead)
+  /// PredictionRequest::fallback_to_last_reading: no law fitted, so the runs' last reading
+  /// stands in (point_prediction.hpp), and no prediction is stored.
+  std::optional<LastReading> fallback;
 };
 
 /// What a prediction of an experiment needs beyond the twin's options.
@@ -32,6 +36,10 @@ struct PredictionRequest {
   std::optional<double> duration_s;
   int jobs = 1;  ///< replicas run at once (threads; each DEM run has ctx.threads)
   TwinProgress on_progress;
+  /// Where no law fits the series (TwinError(stop_rule)), use the runs' last reading with
+  /// cFallbackPredictionU instead of failing (a calibration's design point must not end the
+  /// calibration; its runs are stored either way).
+  bool fallback_to_last_reading = false;
 };
 
 /// Every input is checked before anything is run or stored: TwinError(experiment) naming what
@@ -43,5 +51,18 @@ struct PredictionRequest {
 [[nodiscard]] ExperimentTwin twin_experiment(db::Connection& ioDb, const TwinContext& inCtx,
                                              std::int64_t inExperimentId, const TwinOptions& inOptions,
                                              const PredictionRequest& inRequest = {});
+
+/// One twin of twin_experiments: an experiment under its options.
+struct ExperimentTwinJob {
+  std::int64_t experiment_id = 0;
+  TwinOptions options;
+};
+/// twin_experiment for several experiments (or one experiment under several options: a
+/// calibration's design points) at once: every job checked first, then all their beds settled
+/// and all their runs run `jobs` at a time in one batch, then each prediction made and stored.
+/// In the order of `jobs`.
+[[nodiscard]] std::vector<ExperimentTwin> twin_experiments(db::Connection& ioDb, const TwinContext& inCtx,
+                                                           const std::vector<ExperimentTwinJob>& inJobs,
+                                                           const PredictionRequest& inRequest = {});
 
 }  // namespace rigtwin::twin

@@ -29,6 +29,21 @@ enum class Drive { sine, series };
 /// onto the real container (model/wall_layer.hpp, run.cpp).
 enum class ContainerCorrection { none, wall_layer };
 
+/// Contact parameters that replace the DEM material's (the catalogue's or the base scene's): the
+/// ones a calibration fits (calibration.hpp) and a calibration record carries. Unset: the
+/// material's own. The surface energy is the real one; plan_twin_bed scales it with the softened
+/// modulus as it scales the catalogue's. They go into the settle scene as well as the vibration
+/// scene, so a bed is settled with the friction it is vibrated with (its own content hash).
+struct ContactParameters {
+  std::optional<double> friction;             ///< sliding mu (Eq. 11's mu_s)
+  std::optional<double> rolling_friction;     ///< mu_r (Eq. 14)
+  std::optional<double> surface_energy_j_m2;  ///< gamma (JKR), before the softening's scaling
+  std::optional<double> restitution;          ///< normal e
+  [[nodiscard]] bool empty() const noexcept {
+    return !friction && !rolling_friction && !surface_energy_j_m2 && !restitution;
+  }
+};
+
 struct TwinOptions {
   std::int64_t target_particles = 800;
   std::int64_t max_particles = 20000;
@@ -64,6 +79,11 @@ struct TwinOptions {
   std::uint64_t seed = 12345;
   /// --scene BASE: its first material, contact model and fixed time step replace the defaults.
   std::optional<sim::SceneSpec> base;
+  /// Replaces the material's contact parameters (a calibration's posterior mean, or calibrate's
+  /// trial values).
+  ContactParameters contact;
+  /// Which calibration record `contact` came from (0: none); for the notes and the run's record.
+  std::int64_t calibration_id = 0;
 };
 
 /// Everything the settle scene depends on, and the scaled geometry.

@@ -1,0 +1,179 @@
+// `rigtwin calibrate` and `rigtwin optimize` through the real binary on the small twin lab
+// (twin_fixture.hpp): a one-parameter calibration on a small bed (issue 15: "a calibration with
+// one parameter on a small bed runs in the default suite") is stored as the powder's active
+// calibration, run again it reruns nothing, and `twin run` then uses it (and not with
+// --calibration none); a small optimisation stores its runs and reruns none; bad inputs are one
+// line naming the flag, exit 2, with nothing stored. The algorithms' own tests (coverage of the
+// truth, analytic surfaces) are tests/twin/calibration_test.cpp and bayes_opt_test.cpp.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "twin_fixture.hpp"
+
+namespace rigtwin::test {
+namespace {
+
+std::vector<std::string> calibrate_args(const std::string& file) {
+  return with({"calibrate", "--db", file, "--experiments", "1", "--params", "friction", "--budget", "5", "--jobs",
+               "2", "--json"},
+              small_predict_flags());
+}
+
+std::vector<std::string> optimize_flags() {
+  std::vector<std::string> f = small_predict_flags();
+  f.erase(std::find(f.begin(), f.end(), "--replicas"), std::find(f.begin(), f.end(), "--replicas") + 2);
+  return f;
+}
+
+TEST(CliCalibrate, OneParameterOnASmallBedIsStoredActiveAndUsedByTwinRun) {
+  TempDir dir;
+  const std::string file = (dir.path / "lab.db").string();
+  make_twin_lab(file);
+  record_virtual_run(file, 1);
+  const auto r = run_cli(calibrate_args(file));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& f = j["parameters"]["friction"];
+  const double mean = f["mean"].get<double>();
+  const auto ci95 = f["ci95"].get<std::vector<double>>();
+  const auto ci68 = f["ci68"].get<std::vector<double>>();
+  // Inside the default prior 0.05..0.8 and ordered; the 68 % interval inside the 95 % one.
+  EXPECT_GE(ci95[0], 0.05 - 1e-12);
+  EXPECT_LE(ci95[1], 0.8 + 1e-12);
+  EXPECT_LT(ci95[0], ci95[1]);
+  EXPECT_LE(ci95[0], ci68[0]);
+  EXPECT_GE(ci95[1], ci68[1]);
+  EXPECT_GT(mean, ci95[0]);
+  EXPECT_LT(mean, ci95[1]);
+  EXPECT_EQ(j["runs"], 5);  // 4 initial (2 d + 2) + 1 sequential, x 1 experiment
+  ASSERT_EQ(j["experiments"].size(), 1U);
+  // The measured side is the experiment's Eq. 8 after vibration.
+  double measured_after = 0.0;
+  {
+    db::Connection c(file, db::OpenMode::read_only);
+    db::Statement st =
+        c.prepare("SELECT packing_density FROM experiment_densities WHERE experiment_id = 1 AND phase = 'after'");
+    ASSERT_TRUE(st.step());
+    measured_after = st.column_double(0);
+  }
+  EXPECT_NEAR(j["experiments"][0]["measured"].get<double>(), measured_after, 1e-12);
+  EXPECT_TRUE(j["active"].get<bool>());
+  EXPECT_GE(j["surrogate_check"]["runs"].get<int>(), 5);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_calibrations WHERE active = 1"), 1);
+  // Every design point's prediction is stored and linked, but for those no law fitted (their
+  // last reading stood in, "fallback").
+  ASSERT_EQ(j["design"].size(), 5U);
+  int fitted = 0;
+  for (const auto& d : j["design"]) fitted += d["predictions"][0]["fallback"].get<bool>() ? 0 : 1;
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_calibration_predictions"), fitted);
+  // Five design points, five beds of their own friction, five vibrations.
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'settle'"), 5);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'twin'"), 5);
+
+  // Run again: the same design meets every stored run; nothing is run twice.
+  const auto again = run_cli(calibrate_args(file));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations"), 10);
+  const auto j2 = nlohmann::json::parse(again.out);
+  EXPECT_DOUBLE_EQ(j2["parameters"]["friction"]["mean"].get<double>(), mean);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_calibrations WHERE active = 1"), 1);
+
+  // `twin run` uses the active calibration and says so; --calibration none does not.
+  const auto tw = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
+  ASSERT_EQ(tw.exit_code, 0) << tw.err;
+  EXPECT_NE(tw.err.find("contact parameters from calibration 2"), std::string::npos) << tw.err;
+  const auto plain = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--calibration", "none", "--json"},
+                                  small_predict_flags()));
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("contact parameters from"), std::string::npos) << plain.err;
+
+  const auto list = run_cli({"calibrate", "list", "--db", file, "--json"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_EQ(nlohmann::json::parse(list.out).size(), 2U);
+  const auto act = run_cli({"calibrate", "activate", "1", "--db", file});
+  EXPECT_EQ(act.exit_code, 0) << act.err;
+  EXPECT_EQ(count_rows(file, "SELECT id FROM twin_calibrations WHERE active = 1"), 1);
+  const auto show = run_cli({"calibrate", "show", "1", "--db", file});
+  EXPECT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("friction"), std::string::npos) << show.out;
+}
+
+TEST(CliCalibrate, BadInputIsOneLineNamingTheFlagAndStoresNothing) {
+  TempDir dir;
+  const std::string file = (dir.path / "lab.db").string();
+  make_twin_lab(file);
+  record_virtual_run(file, 1);
+  auto expect_refused = [&](const std::vector<std::string>& extra, const std::string& flag, const std::string& text) {
+    const auto r = run_cli(with({"calibrate", "--db", file}, extra));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  };
+  expect_refused({"--experiments", "1", "--params", "friction,restitution", "--budget", "40"}, "--experiments",
+                 "at least 2 experiments");
+  expect_refused({"--experiments", "1", "--params", "friction", "--prior", "friction=-0.1:0.5", "--budget", "40"},
+                 "--prior", "physical range");
+  expect_refused({"--experiments", "1", "--params", "restitution", "--prior", "restitution=0.5:1.2", "--budget", "40"},
+                 "--prior", "physical range");
+  expect_refused({"--experiments", "1", "--params", "friction", "--budget", "2"}, "--budget", "needs 4 runs");
+  expect_refused({"--experiments", "1", "--params", "stickiness", "--budget", "20"}, "--params", "unknown parameter");
+  expect_refused({"--experiments", "9", "--params", "friction", "--budget", "20"}, "--experiments", "not found");
+  expect_refused({"--params", "friction", "--budget", "20"}, "--experiments", "--powder");
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations"), 0);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_calibrations"), 0);
+}
+
+TEST(CliOptimize, ASmallBoxIsSearchedStoredAndResumedWithoutReruns) {
+  TempDir dir;
+  const std::string file = (dir.path / "lab.db").string();
+  make_twin_lab(file);
+  const std::vector<std::string> args = with({"optimize", "--db", file, "--powder", "steel300", "--container", "c30",
+                                              "--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "15:40", "--axes",
+                                              "z", "--budget", "4", "--initial", "3", "--jobs", "2", "--json"},
+                                             optimize_flags());
+  const auto r = run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["runs"].size(), 4U);
+  const auto& o = j["optimum"];
+  EXPECT_GE(o["amplitude_mm"].get<double>(), 0.1);
+  EXPECT_LE(o["amplitude_mm"].get<double>(), 0.4);
+  EXPECT_GE(o["frequency_hz"].get<double>(), 15.0);
+  EXPECT_LE(o["frequency_hz"].get<double>(), 40.0);
+  EXPECT_GT(o["packing_density"].get<double>(), 0.3);
+  EXPECT_LT(o["packing_density"].get<double>(), 0.75);
+  EXPECT_GE(o["packing_density_u"].get<double>(), 0.0);
+  const double p = j["probability_better_elsewhere"].get<double>();
+  EXPECT_GE(p, 0.0);
+  EXPECT_LE(p, 1.0);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'sweep'"), 4);
+  for (const auto& run : j["runs"]) EXPECT_FALSE(run["reused"].get<bool>()) << run.dump();
+
+  const auto again = run_cli(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const auto& run : nlohmann::json::parse(again.out)["runs"]) EXPECT_TRUE(run["reused"].get<bool>()) << run.dump();
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'sweep'"), 4);
+}
+
+TEST(CliOptimize, ABoxBeyondTheRigOrTheBudgetIsRefused) {
+  TempDir dir;
+  const std::string file = (dir.path / "lab.db").string();
+  make_twin_lab(file);
+  auto refused = [&](const std::vector<std::string>& extra, const std::string& flag, const std::string& text) {
+    const auto r = run_cli(with({"optimize", "--db", file, "--powder", "steel300", "--container", "c30"}, extra));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+  };
+  // yang2020's motors: 2880 r/min at 50 Hz, so 48 Hz at most (db/experiments.hpp).
+  refused({"--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "5:60", "--budget", "17"}, "--frequencies-hz", "48 Hz");
+  refused({"--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "35", "--budget", "17"}, "--frequencies-hz", "LO:HI");
+  refused({"--amplitudes-mm", "0.4:0.1", "--frequencies-hz", "5:35", "--budget", "17"}, "--amplitudes-mm", "LO < HI");
+  refused({"--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "5:35", "--budget", "2"}, "--budget", "initial design");
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations"), 0);
+}
+
+}  // namespace
+}  // namespace rigtwin::test

@@ -43,7 +43,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
-    "libeigen3-dev, libsqlite3-dev, libboost-dev, libspdlog-dev, libtomlplusplus-dev, nlohmann-json3-dev, cmake")
+    "libeigen3-dev, libsqlite3-dev, libboost-dev, libspdlog-dev, libtomlplusplus-dev, nlohmann-json3-dev, libnlopt-cxx-dev, cmake")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${PROJECT_DESCRIPTION}
  rigtwin records displacement sensors of a three-axis powder-vibration rig (serial, TCP, replayed
  logs, a virtual rig), stores experiments, sensor runs and simulations in one SQLite file, and runs

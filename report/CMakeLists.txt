@@ -5,4 +5,4 @@ file(GLOB REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
 # finite(), and a batch of the other four files saved 2 of their 17 CPU s (2026-12-17).
 rigtwin_add_library(report UNITY_BATCH 0 SOURCES ${REPORT_SOURCES}
   PUBLIC_DEPS rigtwin::twin rigtwin::db
-  PRIVATE_DEPS spdlog::spdlog)
+  PRIVATE_DEPS spdlog::spdlog nlohmann_json::nlohmann_json)

@@ -206,12 +206,12 @@ void run_calibrate(const CalibrateArgs& a) {
         std::string values;
         for (std::size_t j = 0; j < targets.size(); ++j, ++k) {
           if (const auto& fb = twins[k].fallback) {
-            row.push_back({fb->value, fb->u, 0});
+            row.push_back({fb->value, fb->u, 0, fb->u});
             values += fmt::format(" {:.4f} (last reading)", fb->value);
             continue;
           }
           const db::PredictionRecord& p = twins[k].prediction.record;
-          row.push_back({p.value, p.u, p.id});
+          row.push_back({p.value, p.u, p.id, std::min(p.u, std::hypot(p.u_replicas, p.u_extrapolation))});
           prediction_ids.push_back(p.id);
           values += fmt::format(" {:.4f}", p.value);
         }

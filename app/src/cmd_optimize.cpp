@@ -1,7 +1,8 @@
 // `rigtwin optimize`: the vibration (A, f) that the (calibrated) twin predicts packs a powder
 // densest (issue 15; the paper's aim, Sec. 4): Bayesian optimisation (twin/bayes_opt.hpp) over the
 // box of amplitudes and frequencies, each evaluation a twin run on the powder's settled bed with
-// its prediction (value ± u) at the vibration duration (twin/point_prediction.hpp). Runs are
+// its prediction (value ± u) at the vibration duration from `--replicas` beds
+// (twin/point_prediction.hpp). Runs are
 // proposed `--jobs` at a time (one round of the design per batch) and stored as they complete;
 // the design is deterministic, so a killed optimisation run again reuses every stored run.
 #include <fmt/format.h>
@@ -26,7 +27,7 @@ namespace {
 struct OptimizeArgs {
   std::string db = cDefaultDbFile, powder, container, amplitudes_mm, frequencies_hz, axes = "xz", rig;
   double duration_s = 30.0;
-  int budget = 17, jobs = 1, initial = 0, explore_every = 0;
+  int budget = 17, jobs = 1, initial = 0, explore_every = 0, replicas = 2;
   std::uint64_t design_seed = 1;
   std::string calibration = "active";
   bool json = false;
@@ -102,6 +103,7 @@ void run_optimize(const OptimizeArgs& a) {
   bo.initial = a.initial > 0 ? a.initial : std::max(3, std::min(6, a.budget / 3));
   bo.seed = a.design_seed;
   bo.explore_every = a.explore_every;
+  if (a.replicas < 1) throw InputError("--replicas", "at least 1");
   if (a.budget < bo.initial) {
     throw InputError("--budget", fmt::format("the initial design alone needs {} runs; got {}", bo.initial, a.budget));
   }
@@ -112,7 +114,7 @@ void run_optimize(const OptimizeArgs& a) {
   std::string calibration_used, series;
   std::vector<Evaluated> runs;
   twin::BayesOptResult result;
-  twin::SettledBedHandle bed;
+  std::vector<twin::SettledBedHandle> beds;
   FlagNames flags = twin_flag_names();
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);
@@ -126,7 +128,12 @@ void run_optimize(const OptimizeArgs& a) {
     calibration_used = apply_calibration(conn, powder, a.calibration, o);
     if (!calibration_used.empty()) spdlog::info("contact parameters from {}", calibration_used);
     const twin::TwinBed plan = twin::plan_shared_bed(conn, ctx, powder, container, o);
-    bed = twin::ensure_settled_bed(conn, ctx, powder, container, plan, o);
+    std::vector<twin::TwinOptions> per_replica;
+    for (int k = 0; k < a.replicas; ++k) {
+      per_replica.push_back(o);
+      per_replica.back().replica = k;
+    }
+    beds = twin::ensure_settled_beds(conn, ctx, powder, container, plan, per_replica, a.jobs);
     series = fmt::format("optimize {} in {}", powder.name, container.name);
     ProgressLine line(fmt::format("optimize '{}'", series));
     auto evaluate = [&](const Eigen::MatrixXd& unit) {
@@ -154,14 +161,14 @@ void run_optimize(const OptimizeArgs& a) {
                     pr.elapsed_s, fmt::format("{}/{} runs", done_before + pr.stored + pr.finished, a.budget));
       };
       const std::vector<twin::PointPrediction> preds =
-          twin::predict_points(conn, ctx, bed, o, requests, a.duration_s, bopt);
+          twin::predict_points(conn, ctx, beds, o, requests, a.duration_s, bopt);
       std::vector<twin::Evaluation> out;
       for (std::size_t i = 0; i < preds.size(); ++i) {
         batch[i].p = preds[i];
         spdlog::info("optimize: A {:.4f} mm, f {:.3f} Hz: {:.4f} ± {:.4f}{} (simulation {})", batch[i].amplitude_m * 1e3,
                      batch[i].frequency_hz, preds[i].value, preds[i].u, preds[i].fallback ? " (last reading)" : "",
                      preds[i].simulation_id);
-        out.push_back({preds[i].value, preds[i].u});
+        out.push_back({preds[i].value, preds[i].u_random});
         runs.push_back(batch[i]);
       }
       return out;
@@ -172,11 +179,18 @@ void run_optimize(const OptimizeArgs& a) {
   const double opt_a_mm = a_lo_mm + result.optimum.x[0] * (a_hi_mm - a_lo_mm);
   const double opt_f = f_lo + result.optimum.x[1] * (f_hi - f_lo);
   const double gamma = model::vibration_intensity(opt_a_mm * 1e-3, opt_f);
+  // The optimum's u: the surrogate's latent sd with the part of the runs' u that all of them share
+  // (size error, container correction: point_prediction.hpp), rms over the runs.
+  double shared2 = 0.0;
+  for (const Evaluated& e : runs) shared2 += std::max(0.0, e.p.u * e.p.u - e.p.u_random * e.p.u_random);
+  const double u_shared = runs.empty() ? 0.0 : std::sqrt(shared2 / static_cast<double>(runs.size()));
+  const double u_optimum = std::hypot(result.optimum.sd, u_shared);
   if (a.json) {
     nlohmann::json arr = nlohmann::json::array();
     for (const Evaluated& e : runs) {
       arr.push_back({{"amplitude_mm", e.amplitude_m * 1e3}, {"frequency_hz", e.frequency_hz},
                      {"packing_density", e.p.value}, {"packing_density_u", e.p.u},
+                     {"packing_density_u_random", e.p.u_random},
                      {"simulation_id", e.p.simulation_id},
                      {"prediction_id", e.p.prediction_id > 0 ? nlohmann::json(e.p.prediction_id) : nlohmann::json()},
                      {"reused", e.p.reused}, {"fallback", e.p.fallback}});
@@ -184,10 +198,13 @@ void run_optimize(const OptimizeArgs& a) {
     nlohmann::json j{{"powder", powder.name}, {"container", container.name}, {"axes", axes},
                      {"duration_s", a.duration_s}, {"series_name", series}, {"budget", a.budget},
                      {"initial_design", bo.initial}, {"batch", a.jobs}, {"rounds", result.rounds},
+                     {"replicas", a.replicas},
                      {"calibration_id", o.calibration_id > 0 ? nlohmann::json(o.calibration_id) : nlohmann::json()},
                      {"optimum", {{"amplitude_mm", opt_a_mm}, {"frequency_hz", opt_f}, {"vibration_intensity", gamma},
                                   {"packing_density", result.optimum.mean},
-                                  {"packing_density_u", result.optimum.sd}}},
+                                  {"packing_density_u", u_optimum},
+                                  {"packing_density_u_surrogate", result.optimum.sd},
+                                  {"packing_density_u_shared", u_shared}}},
                      {"probability_better_elsewhere", result.probability_better_elsewhere},
                      {"runs", arr}};
     print_json(j);
@@ -206,7 +223,7 @@ void run_optimize(const OptimizeArgs& a) {
   }
   std::cout << fmt::format("optimum: A {:.4f} mm, f {:.3f} Hz (Gamma {:.3f}): predicted density {:.4f} ± {:.4f}; "
                            "probability that another point of the box is better: {:.2f}\n",
-                           opt_a_mm, opt_f, gamma, result.optimum.mean, result.optimum.sd,
+                           opt_a_mm, opt_f, gamma, result.optimum.mean, u_optimum,
                            result.probability_better_elsewhere);
 }
 
@@ -224,13 +241,18 @@ void add_optimize_command(CLI::App& root) {
   cmd->add_option("--axes", a->axes, "axes that vibrate with A and f (the paper's 2-D: xz)")->capture_default_str();
   cmd->add_option("--duration-s", a->duration_s, "vibration duration each prediction extrapolates to (s)")
       ->capture_default_str();
-  cmd->add_option("--budget", a->budget, "twin runs in all (the initial design included)")
+  cmd->add_option("--budget", a->budget, "points (predictions) in all, the initial design included; each point "
+                                         "runs --replicas beds")
       ->capture_default_str()->check(CLI::Range(1, 100000));
   cmd->add_option("--initial", a->initial, "runs of the initial Latin hypercube (default: 2 d + 2 = 6, at most a "
                                            "third of the budget, at least 3)")
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--jobs", a->jobs, "runs at once (threads, each DEM run single-threaded); each round of the "
                                      "design proposes this many")
+      ->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--replicas", a->replicas,
+                  "beds per point (insertion seeds); their scatter is each prediction's run-to-run u, which the "
+                  "surrogate needs to tell a better point from a lucky bed (the budget counts points)")
       ->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--explore-every", a->explore_every,
                   "every K-th round after the initial design takes the point of largest uncertainty instead of "

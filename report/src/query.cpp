@@ -21,6 +21,7 @@
 #include "rigtwin/twin/run.hpp"
 #include "rigtwin/twin/scene.hpp"
 #include "rigtwin/twin/vibration.hpp"
+#include "calibration_query.hpp"
 
 namespace rigtwin::report {
 namespace {
@@ -275,6 +276,8 @@ report::ReportData load_report_data(db::Connection& conn, const ReportSource& so
     }
     for (const auto& s : sweep_sims) {
       if (!s.powder_id || !s.container_id) continue;
+      // An optimisation's runs scatter over the box: they are the density map's, not a sweep's lines.
+      if (sel.series_name.empty() && s.series_name.rfind(cOptimizeSeriesPrefix, 0) == 0) continue;
       const auto key = std::make_pair(*s.powder_id, *s.container_id);
       if (!sweeps.count(key)) continue;  // no experiment of that bed selected
       const auto bulk = s.result("packing_density_bulk_eq8");
@@ -300,6 +303,7 @@ report::ReportData load_report_data(db::Connection& conn, const ReportSource& so
       }
     }
   }
+  load_calibration_data(conn, data);
   return data;
 }
 

@@ -20,11 +20,7 @@ std::vector<std::string> calibrate_args(const std::string& file) {
               small_predict_flags());
 }
 
-std::vector<std::string> optimize_flags() {
-  std::vector<std::string> f = small_predict_flags();
-  f.erase(std::find(f.begin(), f.end(), "--replicas"), std::find(f.begin(), f.end(), "--replicas") + 2);
-  return f;
-}
+std::vector<std::string> optimize_flags() { return small_predict_flags(); }  // one replica per point
 
 TEST(CliCalibrate, OneParameterOnASmallBedIsStoredActiveAndUsedByTwinRun) {
   TempDir dir;

@@ -110,7 +110,8 @@ Training training_set(const InputMap& map, const std::vector<CalibrationTarget>&
     for (std::size_t j = 0; j < targets.size(); ++j, ++row) {
       t.x.row(row) = map.input(theta_units[i], targets[j]).transpose();
       t.y[row] = preds[i][j].value;
-      t.noise[row] = preds[i][j].u * preds[i][j].u;
+      const double u = preds[i][j].u_random > 0.0 ? preds[i][j].u_random : preds[i][j].u;
+      t.noise[row] = u * u;
     }
   }
   return t;

@@ -34,36 +34,56 @@ std::optional<LastReading> last_reading(const std::vector<db::SimulationRecord>&
   return l;
 }
 
-std::vector<PointPrediction> predict_points(db::Connection& conn, const TwinContext& ctx, const SettledBedHandle& bed,
-                                            const TwinOptions& o, const std::vector<TwinRunRequest>& requests,
-                                            double duration_s, const BatchOptions& batch) {
-  std::vector<TwinRunOutcome> outcomes = run_batch(conn, ctx, bed, o, requests, batch);
+std::vector<PointPrediction> predict_points(db::Connection& conn, const TwinContext& ctx,
+                                            const std::vector<SettledBedHandle>& beds, const TwinOptions& o,
+                                            const std::vector<TwinRunRequest>& requests, double duration_s,
+                                            const BatchOptions& batch) {
+  std::vector<BatchRun> items;
+  for (const TwinRunRequest& q : requests) {
+    for (const SettledBedHandle& b : beds) items.push_back({&b, q});
+  }
+  std::vector<TwinRunOutcome> outcomes = run_batch(conn, ctx, o, items, batch);
   std::vector<PointPrediction> out;
-  out.reserve(outcomes.size());
-  for (TwinRunOutcome& r : outcomes) {
-    if (r.reused) r.record = db::get_simulation(conn, r.simulation_id, true);  // with its series
+  out.reserve(requests.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    std::vector<db::SimulationRecord> records;
     PointPrediction p;
-    p.simulation_id = r.simulation_id;
-    p.reused = r.reused;
+    p.reused = true;
+    for (std::size_t r = 0; r < beds.size(); ++r, ++k) {
+      TwinRunOutcome& run = outcomes[k];
+      if (run.reused) run.record = db::get_simulation(conn, run.simulation_id, true);  // with its series
+      if (r == 0) p.simulation_id = run.simulation_id;
+      p.reused = p.reused && run.reused;
+      records.push_back(run.record);
+    }
     try {
-      TwinPrediction tp = predict({r.record}, duration_s, std::nullopt, ctx.code_version, o.container_correction);
+      TwinPrediction tp = predict(records, duration_s, std::nullopt, ctx.code_version, o.container_correction);
       store_prediction(conn, tp);
       p.value = tp.record.value;
       p.u = tp.record.u;
+      p.u_random = std::min(p.u, std::hypot(tp.record.u_replicas, tp.record.u_extrapolation));
       p.prediction_id = tp.record.id;
       p.note = prediction_line(tp.record);
     } catch (const TwinError& e) {
       if (e.subject() != Subject::stop_rule) throw;
-      const std::optional<LastReading> last = last_reading({r.record}, o.container_correction, e.message());
+      const std::optional<LastReading> last = last_reading(records, o.container_correction, e.message());
       if (!last) throw;
       p.value = last->value;
       p.u = last->u;
+      p.u_random = last->u;
       p.fallback = true;
       p.note = last->note;
     }
     out.push_back(std::move(p));
   }
   return out;
+}
+
+std::vector<PointPrediction> predict_points(db::Connection& conn, const TwinContext& ctx, const SettledBedHandle& bed,
+                                            const TwinOptions& o, const std::vector<TwinRunRequest>& requests,
+                                            double duration_s, const BatchOptions& batch) {
+  return predict_points(conn, ctx, std::vector<SettledBedHandle>{bed}, o, requests, duration_s, batch);
 }
 
 }  // namespace rigtwin::twin

@@ -118,6 +118,44 @@ struct PsdComparison {
   std::vector<double> model_pdf_per_m;   ///< same length as model_diameter_m
 };
 
+/// One calibrated parameter (issue 15): its uniform prior and its posterior.
+struct CalibrationParameterReport {
+  std::string name, unit;
+  double prior_lo = 0.0, prior_hi = 0.0;
+  double mean = 0.0, sd = 0.0;
+  double ci68_lo = 0.0, ci68_hi = 0.0, ci95_lo = 0.0, ci95_hi = 0.0;
+};
+/// An experiment the calibration was fitted to, against the calibrated twin.
+struct CalibrationExperimentReport {
+  std::int64_t experiment_id = 0;
+  Uncertain measured, calibrated;
+  double residual_z = 0.0;
+};
+struct CalibrationReport {
+  std::int64_t id = 0;
+  std::string powder;
+  bool active = false;
+  std::string created_at;
+  int runs = 0;
+  double surrogate_rmse = 0.0, surrogate_within_2sd = 0.0;  ///< leave-one-out check; NaN: unknown
+  std::vector<CalibrationParameterReport> parameters;
+  std::vector<CalibrationExperimentReport> experiments;
+};
+/// The twin's predicted density over an A x f box (an `optimize` series): the surrogate's mean
+/// and sd on a grid, the runs it was fitted to, its optimum and the experiments' vibrations.
+struct DensityMap {
+  std::string name;               ///< e.g. "optimize iron30 in jar30"
+  double a_lo_m = 0.0, a_hi_m = 0.0, f_lo_hz = 0.0, f_hi_hz = 0.0;
+  int cells_a = 0, cells_f = 0;   ///< grid of cell centres, row-major: index ia * cells_f + jf
+  std::vector<double> mean, sd;
+  struct Mark {
+    double amplitude_m = 0.0, frequency_hz = 0.0, density = 0.0, u = 0.0;
+    std::string label;
+  };
+  std::vector<Mark> runs, experiments;
+  std::optional<Mark> optimum;
+};
+
 struct ReportData {
   std::string title = "rigtwin report";
   std::string database_path;
@@ -127,6 +165,8 @@ struct ReportData {
   std::vector<DensitySweep> sweeps;
   std::vector<DisplacementTrace> traces;
   std::vector<PsdComparison> psds;
+  std::vector<CalibrationReport> calibrations;
+  std::vector<DensityMap> density_maps;
 };
 
 }  // namespace rigtwin::report

@@ -6,9 +6,10 @@
 // a surrogate, as in Kennedy & O'Hagan (J. R. Stat. Soc. B 63, 425, 2001) without their
 // discrepancy term:
 //   1. a Gaussian process (gaussian_process.hpp) over (theta, A, f) -> the twin's predicted
-//      density, trained on every twin prediction made so far, each with its own u as known noise
-//      (the GP's fitted nugget adds what the u leaves out, e.g. the bed-to-bed scatter of a
-//      one-replica prediction);
+//      density, trained on every twin prediction made so far, each with the run-to-run part of
+//      its u as known noise (u_random: the size error and the container model's u are shared by
+//      every run and would only blur the surrogate; the GP's fitted nugget adds what the u leaves
+//      out, e.g. the bed-to-bed scatter of a one-replica prediction);
 //   2. the likelihood of theta: the product over experiments j of
 //        N(rho_j ; mu(theta, x_j), u_j^2 + s^2(theta, x_j) + ubar_twin_j^2),
 //      u_j the experiment's Eq. 8 u, mu and s^2 the surrogate's mean and latent variance, and
@@ -64,7 +65,10 @@ struct CalibrationTarget {
 /// A twin prediction of one target at one theta.
 struct TargetPrediction {
   double value = 0.0, u = 0.0;
-  std::int64_t prediction_id = 0;  ///< 0 where nothing is stored (tests)
+  std::int64_t prediction_id = 0;  ///< 0 where nothing is stored (tests, a fallback)
+  /// The part of u that differs from run to run (point_prediction.hpp's u_random), the
+  /// surrogate's noise; <= 0: u. The full u enters the likelihood (ubar_twin).
+  double u_random = 0.0;
 };
 /// Runs the twin at each theta (physical units, in the order of the parameters) for every target;
 /// returns result[i][j] for theta i and target j.

@@ -34,13 +34,28 @@ struct LastReading {
 
 struct PointPrediction {
   double value = 0.0, u = 0.0;
-  std::int64_t simulation_id = 0, prediction_id = 0;
-  bool reused = false;    ///< its run was found stored
+  /// The part of u that differs from run to run: the replicas' scatter and the extrapolation's
+  /// fit, sqrt(u_replicas^2 + u_extrapolation^2) (the fallback's u for a fallback). The rest of u
+  /// (the size error, the container correction's model u) is the same for every run of one bed,
+  /// so it moves every point of a search together and cannot change which point is best: a
+  /// surrogate over points takes u_random as its noise, and the shared part is added back to the
+  /// optimum's u.
+  double u_random = 0.0;
+  std::int64_t simulation_id = 0, prediction_id = 0;  ///< simulation: replica 0's run
+  bool reused = false;    ///< its runs were found stored
   bool fallback = false;  ///< no law fitted: the last reading with cFallbackPredictionU
   std::string note;       ///< the prediction line, or why the fallback
 };
 
-/// Runs (or reuses) every request on `bed` `jobs` at a time and predicts each at `duration_s`.
+/// Runs (or reuses) every request on every bed of `beds` (the replicas: beds of their own
+/// insertion seed, ensure_settled_beds), `jobs` at a time, and predicts each request at
+/// `duration_s` from its replicas (prediction.hpp: their mean, u with their scatter).
+[[nodiscard]] std::vector<PointPrediction> predict_points(db::Connection& ioDb, const TwinContext& inCtx,
+                                                          const std::vector<SettledBedHandle>& inBeds,
+                                                          const TwinOptions& inOptions,
+                                                          const std::vector<TwinRunRequest>& inRequests,
+                                                          double duration_s, const BatchOptions& inBatch);
+/// predict_points on one bed (one replica).
 [[nodiscard]] std::vector<PointPrediction> predict_points(db::Connection& ioDb, const TwinContext& inCtx,
                                                           const SettledBedHandle& inBed, const TwinOptions& inOptions,
                                                           const std::vector<TwinRunRequest>& inRequests,

@@ -7,6 +7,8 @@
 // truth, analytic surfaces) are tests/twin/calibration_test.cpp and bayes_opt_test.cpp.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "twin_fixture.hpp"
@@ -93,6 +95,15 @@ TEST(CliCalibrate, OneParameterOnASmallBedIsStoredActiveAndUsedByTwinRun) {
   const auto show = run_cli({"calibrate", "show", "1", "--db", file});
   EXPECT_EQ(show.exit_code, 0) << show.err;
   EXPECT_NE(show.out.find("friction"), std::string::npos) << show.out;
+
+  // The report: prior against posterior of both calibrations.
+  const std::string page = (dir.path / "r.html").string();
+  const auto rep = run_cli({"report", "--db", file, "--out", page});
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("Calibration 1 of steel300 (active)"), std::string::npos);
+  EXPECT_NE(html.find("Calibration 2 of steel300:"), std::string::npos);
 }
 
 TEST(CliCalibrate, BadInputIsOneLineNamingTheFlagAndStoresNothing) {
@@ -151,6 +162,15 @@ TEST(CliOptimize, ASmallBoxIsSearchedStoredAndResumedWithoutReruns) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   for (const auto& run : nlohmann::json::parse(again.out)["runs"]) EXPECT_TRUE(run["reused"].get<bool>()) << run.dump();
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'sweep'"), 4);
+
+  // The report maps the twin's predicted density over the box, from the stored optimisation.
+  const std::string page = (dir.path / "r.html").string();
+  const auto rep = run_cli({"report", "--db", file, "--out", page});
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("optimize steel300 in c30: the twin&#39;s predicted packing density"), std::string::npos);
+  EXPECT_NE(html.find("optimum: A "), std::string::npos);
 }
 
 TEST(CliOptimize, ABoxBeyondTheRigOrTheBudgetIsRefused) {

@@ -106,6 +106,27 @@ TEST(CliCalibrate, OneParameterOnASmallBedIsStoredActiveAndUsedByTwinRun) {
   EXPECT_NE(html.find("Calibration 2 of steel300:"), std::string::npos);
 }
 
+TEST(CliCalibrate, AKilledCalibrationResumesWithoutRerunningItsStoredRuns) {
+  TempDir dir;
+  const std::string file = (dir.path / "lab.db").string();
+  make_twin_lab(file);
+  record_virtual_run(file, 1);
+  const std::string twin_runs = "SELECT count(*) FROM simulations WHERE kind = 'twin'";
+  const std::int64_t stored = kill_once_stored(spawn_rigtwin(calibrate_args(file)), file, twin_runs);
+  ASSERT_GE(stored, 1) << "no run finished in time";
+  const std::int64_t after_kill = count_rows(file, twin_runs);
+  ASSERT_LT(after_kill, 5) << "finished before it could be killed";
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_calibrations"), 0);  // nothing half-stored
+
+  const auto resumed = run_cli(calibrate_args(file));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  // Every design point run once: the runs stored before the kill were met again, not rerun.
+  EXPECT_EQ(count_rows(file, twin_runs), 5);
+  EXPECT_EQ(count_rows(file, "SELECT count(DISTINCT content_hash) FROM simulations WHERE kind = 'twin'"), 5);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'settle'"), 5);
+  EXPECT_EQ(count_rows(file, "SELECT count(*) FROM twin_calibrations"), 1);
+}
+
 TEST(CliCalibrate, BadInputIsOneLineNamingTheFlagAndStoresNothing) {
   TempDir dir;
   const std::string file = (dir.path / "lab.db").string();

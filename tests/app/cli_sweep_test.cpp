@@ -19,21 +19,7 @@ TEST(CliSweep, KilledSweepResumesWithoutDuplicates) {
   make_twin_lab(file);
   const std::vector<std::string> args = small_grid_sweep_args(file);
   const std::string& count_sql = cGridSweepCountSql;
-  const pid_t pid = spawn_rigtwin(args);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  std::int64_t stored = 0;
-  while (std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    try {
-      stored = count_rows(file, count_sql);
-    } catch (const std::exception&) {
-      continue;  // not migrated yet
-    }
-    if (stored >= 1) break;
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  const std::int64_t stored = kill_once_stored(spawn_rigtwin(args), file, count_sql);
   ASSERT_GE(stored, 1) << "no point finished in time";
   const std::int64_t after_kill = count_rows(file, count_sql);
   ASSERT_LT(after_kill, 4) << "finished before it could be killed; the test needs a slower grid";

@@ -5,7 +5,12 @@
 // heights, and a virtual-rig sensor run of its top table (x and z at 20 Hz, 0.3 mm).
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
 #include <string>
+#include <thread>
 
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/schema.hpp"
@@ -61,6 +66,26 @@ inline std::int64_t count_rows(const std::string& file, const std::string& sql) 
   db::Statement st = conn.prepare(sql);
   st.step();
   return st.column_int64(0);
+}
+
+/// SIGKILLs `pid` (a spawned rigtwin) once `count_sql` counts at least one row in `file` (or after
+/// 120 s), reaps it and returns that count: the kill-and-resume tests' one moment.
+inline std::int64_t kill_once_stored(pid_t pid, const std::string& file, const std::string& count_sql) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  std::int64_t stored = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    try {
+      stored = count_rows(file, count_sql);
+    } catch (const std::exception&) {
+      continue;  // not migrated yet
+    }
+    if (stored >= 1) break;
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return stored;
 }
 
 /// Flags that keep a twin run to a few seconds.

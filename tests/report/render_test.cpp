@@ -169,6 +169,35 @@ rt::ReportData example_data() {
                                 (6e-6 * std::sqrt(2 * std::numbers::pi)));
   }
   d.psds.push_back(p);
+  // A calibration of the powder and the density map of an optimisation (issue 15).
+  rt::CalibrationReport c;
+  c.id = 1;
+  c.powder = "316L 30 µm";
+  c.active = true;
+  c.runs = 36;
+  c.surrogate_rmse = 0.003;
+  c.surrogate_within_2sd = 0.94;
+  c.parameters = {{"friction", "1", 0.05, 0.8, 0.36, 0.05, 0.31, 0.41, 0.27, 0.46},
+                  {"rolling_friction", "1", 0.0, 0.3, 0.04, 0.02, 0.02, 0.06, 0.01, 0.09}};
+  c.experiments = {{1, {0.612, 0.004}, {0.609, 0.006}, 0.42}, {2, {0.633, 0.004}, {0.637, 0.006}, -0.55}};
+  d.calibrations.push_back(c);
+  rt::DensityMap m;
+  m.name = "optimize 316L 30 µm in C50";
+  m.a_lo_m = 0.1e-3;
+  m.a_hi_m = 0.5e-3;
+  m.f_lo_hz = 5.0;
+  m.f_hi_hz = 35.0;
+  m.cells_a = m.cells_f = 12;
+  for (int ia = 0; ia < 12; ++ia) {
+    for (int jf = 0; jf < 12; ++jf) {
+      const double gamma = rigtwin::model::vibration_intensity(0.1e-3 + (ia + 0.5) / 12 * 0.4e-3, 5.0 + (jf + 0.5) / 12 * 30.0);
+      m.mean.push_back(0.58 + 0.06 * std::exp(-std::pow(std::log(gamma / 1.2), 2)));
+      m.sd.push_back(0.003);
+    }
+  }
+  m.runs = {{0.3e-3, 20.0, 0.63, 0.004, "run 7"}, {0.2e-3, 30.0, 0.62, 0.004, "run 8"}};
+  m.optimum = rt::DensityMap::Mark{0.35e-3, 27.5, 0.64, 0.003, "optimum"};
+  d.density_maps.push_back(m);
   return d;
 }
 
@@ -249,7 +278,7 @@ TEST(ReportHtml, ExampleHasNoExternalReferencesAndWellFormedPlots) {
   // Balanced <svg> and every one has a viewBox.
   const std::size_t opens = count(html, "<svg");
   EXPECT_EQ(opens, count(html, "</svg>"));
-  EXPECT_EQ(opens, 5u);  // density-frequency, density-Gamma, two traces, PSD
+  EXPECT_EQ(opens, 7u);  // density-frequency, density-Gamma, two traces, PSD, calibration, density map
   for (std::size_t p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) {
     const std::string tag = html.substr(p, html.find('>', p) - p);
     EXPECT_NE(tag.find("viewBox=\"0 0 "), std::string::npos) << tag;
@@ -296,10 +325,10 @@ TEST(ReportHtml, CallerTextIsEscapedEverywhere) {
 TEST(ReportHtml, EmptyDataRendersNotAvailableNotesAndNoNumbersOfNothing) {
   const std::string html = rt::render_report_html(rt::ReportData{});
   EXPECT_EQ(count(html, "<svg"), 0u);
-  // Summary, frequency, Gamma, traces, PSD, experiments: each says what is missing and how to add
-  // it.
-  EXPECT_EQ(count(html, "<b>Not available:</b>"), 6u);
-  EXPECT_EQ(count(html, "<b>How to add it:</b>"), 6u);
+  // Summary, frequency, Gamma, traces, PSD, calibration, density map, experiments: each says what
+  // is missing and how to add it.
+  EXPECT_EQ(count(html, "<b>Not available:</b>"), 8u);
+  EXPECT_EQ(count(html, "<b>How to add it:</b>"), 8u);
   EXPECT_FALSE(has_nan_or_inf(html));
   EXPECT_EQ(external_references(html), std::vector<std::string>{});
 }
@@ -328,7 +357,7 @@ TEST(ReportHtml, SweepWithoutTwinRunsSaysHowToAddThem) {
   const std::string html = rt::render_report_html(d);
   EXPECT_NE(html.find("no twin runs for"), std::string::npos);
   EXPECT_NE(html.find("rigtwin sweep"), std::string::npos);
-  EXPECT_EQ(count(html, "<svg"), 5u);
+  EXPECT_EQ(count(html, "<svg"), 7u);
 }
 
 // Issue 14: a twin prediction shows as twin ± u in the tables with the difference in units of

@@ -96,6 +96,7 @@ TEST(Calibration, TheNinetyFivePercentIntervalCoversTheTruthOverSeveralDraws) {
     o.budget_runs = 5 * 14;  // 6 initial points + 8 sequential, x 5 experiments
     o.batch = 2;
     o.seed = draw;
+    o.mcmc_steps = 6000;  // 4 chains x 3000 kept steps: the intervals' percentiles to ~0.01 of the box
     const CalibrationResult r = calibrate(s.params, s.targets, s.evaluator(), o);
     ASSERT_EQ(r.parameters.size(), 2U);
     EXPECT_EQ(r.thetas.size(), 14U);

@@ -131,7 +131,7 @@ struct LogPosterior {
     for (std::size_t j = 0; j < targets->size(); ++j) {
       const CalibrationTarget& t = (*targets)[j];
       const GpPoint g = gp->predict(map->input(u, t));
-      const double var = t.measured_u * t.measured_u + std::max(g.var, 0.0) + twin_var[j];
+      const double var = t.measured_u * t.measured_u + std::max(g.var, 0.0) + gp->nugget_var() + twin_var[j];
       const double r = t.measured - g.mean;
       lp += -0.5 * (r * r / var + std::log(2.0 * std::numbers::pi * var));
     }
@@ -170,7 +170,7 @@ std::vector<Eigen::VectorXd> propose_thetas(GaussianProcess gp, const InputMap& 
       double score = 0.0;
       for (std::size_t j = 0; j < targets.size(); ++j) {
         const double s2 = std::max(gp.predict(map.input(u, targets[j])).var, 0.0);
-        score += s2 / (s2 + targets[j].measured_u * targets[j].measured_u + twin_var[j]);
+        score += s2 / (s2 + gp.nugget_var() + targets[j].measured_u * targets[j].measured_u + twin_var[j]);
       }
       if (score > best) {
         best = score;
@@ -302,7 +302,7 @@ CalibrationResult calibrate(const std::vector<CalibratedParameter>& params,
         TargetFit f;
         f.target = targets[j];
         f.calibrated = g.mean;
-        f.calibrated_u = std::sqrt(std::max(g.var, 0.0) + lp.twin_var[j]);
+        f.calibrated_u = std::sqrt(std::max(g.var, 0.0) + gp.nugget_var() + lp.twin_var[j]);
         f.residual_z = (targets[j].measured - g.mean) /
                        std::sqrt(targets[j].measured_u * targets[j].measured_u + f.calibrated_u * f.calibrated_u);
         res.targets.push_back(f);

@@ -11,15 +11,17 @@
 //      every run and would only blur the surrogate; the GP's fitted nugget adds what the u leaves
 //      out, e.g. the bed-to-bed scatter of a one-replica prediction);
 //   2. the likelihood of theta: the product over experiments j of
-//        N(rho_j ; mu(theta, x_j), u_j^2 + s^2(theta, x_j) + ubar_twin_j^2),
-//      u_j the experiment's Eq. 8 u, mu and s^2 the surrogate's mean and latent variance, and
-//      ubar_twin_j the mean u of the twin's predictions of experiment j (its extrapolation and
-//      size error, which every prediction shares, so they are not averaged away); a uniform prior
-//      on the box of each parameter (docs/calibration.md "Priors");
+//        N(rho_j ; mu(theta, x_j), u_j^2 + s^2(theta, x_j) + n^2 + ubar_twin_j^2),
+//      u_j the experiment's Eq. 8 u, mu and s^2 the surrogate's mean and latent variance, n^2 its
+//      fitted nugget (the scatter of one run about the smooth response that no run's u holds:
+//      one bed's chaotic response, which the experiment's one bed has as well), and ubar_twin_j
+//      the mean u of the twin's predictions of experiment j (its extrapolation and size error,
+//      which every prediction shares, so they are not averaged away); a uniform prior on the box
+//      of each parameter (docs/calibration.md "Priors");
 //   3. the posterior sampled by adaptive Metropolis on the surrogate (mcmc.hpp);
 //   4. the sequential design: the next theta points are drawn from the current posterior where
 //      the surrogate is least sure relative to the experiment's own u,
-//        score(theta) = sum_j s^2(theta, x_j) / (s^2(theta, x_j) + u_j^2 + ubar_twin_j^2),
+//        score(theta) = sum_j s^2(theta, x_j) / (s^2(theta, x_j) + n^2 + u_j^2 + ubar_twin_j^2),
 //      the fraction of each experiment's variance that is the surrogate's own (a run there reduces
 //      the posterior's spread most), a batch of them by the kriging believer (each chosen point
 //      added at its mean before the next is chosen), sized to the jobs that run at once.

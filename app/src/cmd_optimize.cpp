@@ -76,8 +76,8 @@ void check_rig_box(const db::Rig& rig, const std::string& axes, double a_lo_m, d
       hi = std::max(hi, cp.amplitude_m);
     }
     if (std::isfinite(lo) && (a_lo_m < lo * (1.0 - 1e-9) || a_hi_m > hi * (1.0 + 1e-9))) {
-      throw InputError("--amplitudes-mm", fmt::format("{:g}:{:g} mm is outside rig '{}''s eccentric calibration on {} "
-                                                      "({:g} to {:g} mm)",
+      throw InputError("--amplitudes-mm", fmt::format("{:g}:{:g} mm is outside the eccentric calibration of rig '{}' "
+                                                      "on {} ({:g} to {:g} mm)",
                                                       a_lo_m * 1e3, a_hi_m * 1e3, rig.name, ax, lo * 1e3, hi * 1e3));
     }
   }

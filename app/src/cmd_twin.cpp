@@ -81,6 +81,7 @@ void run_twin_command(const TwinArgs& a) {
     j["settled_bed"] = {{"checkpoint", t.bed.checkpoint_path}, {"reused", t.bed.reused},
                         {"simulation_id", t.bed.settle_simulation_id}};
     j["drive"] = twin::to_string(o.drive);
+    j["calibration_id"] = o.calibration_id > 0 ? nlohmann::json(o.calibration_id) : nlohmann::json();
     j["limitations"] = twin::twin_limitations(t.bed.bed, o.drive);
     j["prediction"] = prediction_json(p, t.prediction.reused);
     j["prediction"]["drive"] = twin::to_string(o.drive);

@@ -81,10 +81,12 @@ TEST(CliCalibrate, OneParameterOnASmallBedIsStoredActiveAndUsedByTwinRun) {
   const auto tw = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--json"}, small_predict_flags()));
   ASSERT_EQ(tw.exit_code, 0) << tw.err;
   EXPECT_NE(tw.err.find("contact parameters from calibration 2"), std::string::npos) << tw.err;
+  EXPECT_EQ(nlohmann::json::parse(tw.out)["calibration_id"], 2);
   const auto plain = run_cli(with({"twin", "run", "--db", file, "--experiment", "1", "--calibration", "none", "--json"},
                                   small_predict_flags()));
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_EQ(plain.err.find("contact parameters from"), std::string::npos) << plain.err;
+  EXPECT_TRUE(nlohmann::json::parse(plain.out)["calibration_id"].is_null());
 
   const auto list = run_cli({"calibrate", "list", "--db", file, "--json"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
@@ -181,7 +183,8 @@ TEST(CliOptimize, ASmallBoxIsSearchedStoredAndResumedWithoutReruns) {
 
   const auto again = run_cli(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  for (const auto& run : nlohmann::json::parse(again.out)["runs"]) EXPECT_TRUE(run["reused"].get<bool>()) << run.dump();
+  const auto j_again = nlohmann::json::parse(again.out);  // kept: a range-for over a temporary's member dangles
+  for (const auto& run : j_again["runs"]) EXPECT_TRUE(run["reused"].get<bool>()) << run.dump();
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations WHERE kind = 'sweep'"), 4);
 
   // The report maps the twin's predicted density over the box, from the stored optimisation.
@@ -209,6 +212,20 @@ TEST(CliOptimize, ABoxBeyondTheRigOrTheBudgetIsRefused) {
   refused({"--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "35", "--budget", "17"}, "--frequencies-hz", "LO:HI");
   refused({"--amplitudes-mm", "0.4:0.1", "--frequencies-hz", "5:35", "--budget", "17"}, "--amplitudes-mm", "LO < HI");
   refused({"--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "5:35", "--budget", "2"}, "--budget", "initial design");
+  // A rig whose eccentric calibration spans 0.1-0.3 mm on z: 0.4 mm is beyond it.
+  {
+    db::Connection conn = db::open_database(file);
+    db::Rig rig;
+    rig.name = "calibrated";
+    rig.motors = {{'z', 2880.0, 50.0, ""}};
+    rig.calibration = {{'z', 20.0, 0.1e-3, 1.0}, {'z', 60.0, 0.3e-3, 1.0}};
+    db::add_rig(conn, rig);
+  }
+  refused({"--rig", "calibrated", "--axes", "z", "--amplitudes-mm", "0.1:0.4", "--frequencies-hz", "5:35", "--budget",
+           "17"},
+          "--amplitudes-mm", "eccentric calibration");
+  refused({"--rig", "nope", "--amplitudes-mm", "0.1:0.3", "--frequencies-hz", "5:35", "--budget", "17"}, "--rig",
+          "not found");
   EXPECT_EQ(count_rows(file, "SELECT count(*) FROM simulations"), 0);
 }
 

@@ -69,9 +69,9 @@ inline std::int64_t count_rows(const std::string& file, const std::string& sql) 
 }
 
 /// SIGKILLs `pid` (a spawned rigtwin) once `count_sql` counts at least one row in `file` (or after
-/// 120 s), reaps it and returns that count: the kill-and-resume tests' one moment.
+/// 300 s: an instrumented build is slow), reaps it and returns that count: the kill-and-resume tests' one moment.
 inline std::int64_t kill_once_stored(pid_t pid, const std::string& file, const std::string& count_sql) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
   std::int64_t stored = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));

@@ -84,12 +84,9 @@ std::vector<db::Experiment> chosen_experiments(db::Connection& conn, const Calib
     if (a.powder.empty() || a.container.empty()) {
       throw InputError("--experiments", "give the experiments (--experiments 3,5,8) or --powder and --container");
     }
-    const auto p = db::find_powder(conn, a.powder);
-    if (!p) throw InputError("--powder", fmt::format("powder '{}' not found (see `rigtwin powder list`)", a.powder));
-    const auto c = db::find_container(conn, a.container);
-    if (!c) throw InputError("--container", fmt::format("container '{}' not found", a.container));
+    const auto [p, c] = find_powder_and_container(conn, a.powder, a.container);
     for (const db::Experiment& e : db::list_experiments(conn)) {
-      if (e.powder_id == p->id && e.container_id == c->id && e.phases.size() >= 2) out.push_back(db::get_experiment(conn, e.id));
+      if (e.powder_id == p.id && e.container_id == c.id && e.phases.size() >= 2) out.push_back(db::get_experiment(conn, e.id));
     }
     if (out.empty()) {
       throw InputError("--powder", fmt::format("no experiment of '{}' in '{}' has heights after vibration", a.powder,

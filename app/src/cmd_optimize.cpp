@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <iostream>
 
 #include "cli_util.hpp"
@@ -89,12 +90,7 @@ void run_optimize(const OptimizeArgs& a) {
   require_positive(a_lo_mm, "--amplitudes-mm");
   require_positive(f_lo, "--frequencies-hz");
   require_positive(a.duration_s, "--duration-s");
-  std::string axes;
-  for (const char c : a.axes) {
-    if (c != 'x' && c != 'y' && c != 'z') throw InputError("--axes", fmt::format("expected x, y, z letters, got '{}'", a.axes));
-    if (axes.find(c) == std::string::npos) axes += c;
-  }
-  if (axes.empty()) throw InputError("--axes", "give at least one axis");
+  const std::string axes = parse_axes(a.axes);
   twin::BayesOptOptions bo;
   bo.budget = a.budget;
   bo.batch = a.jobs;
@@ -118,12 +114,7 @@ void run_optimize(const OptimizeArgs& a) {
   FlagNames flags = twin_flag_names();
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);
-    const auto p = db::find_powder(conn, a.powder);
-    if (!p) throw InputError("--powder", fmt::format("powder '{}' not found (see `rigtwin powder list`)", a.powder));
-    const auto c = db::find_container(conn, a.container);
-    if (!c) throw InputError("--container", fmt::format("container '{}' not found (see `rigtwin container list`)", a.container));
-    powder = *p;
-    container = *c;
+    std::tie(powder, container) = find_powder_and_container(conn, a.powder, a.container);
     if (const auto rig = rig_for(conn, a, powder, container)) check_rig_box(*rig, axes, a_lo_mm * 1e-3, a_hi_mm * 1e-3, f_hi);
     calibration_used = apply_calibration(conn, powder, a.calibration, o);
     if (!calibration_used.empty()) spdlog::info("contact parameters from {}", calibration_used);

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <tuple>
 #include <iostream>
 
 #include "cli_util.hpp"
@@ -54,12 +55,7 @@ void run_sweep(const SweepArgs& a) {
   if (freqs.empty()) throw InputError("--frequencies-hz", "give at least one frequency");
   for (double v : amps_mm) require_positive(v, "--amplitudes-mm");
   for (double v : freqs) require_positive(v, "--frequencies-hz");
-  std::string axes;
-  for (const char c : a.axes) {
-    if (c != 'x' && c != 'y' && c != 'z') throw InputError("--axes", fmt::format("expected x, y, z letters, got '{}'", a.axes));
-    if (axes.find(c) == std::string::npos) axes += c;
-  }
-  if (axes.empty()) throw InputError("--axes", "give at least one axis");
+  const std::string axes = parse_axes(a.axes);
   twin::TwinOptions o = make_twin_options(a.size);
   const twin::TwinContext ctx = make_twin_context(a.db, 1);
   FlagNames flags = twin_flag_names();
@@ -72,12 +68,7 @@ void run_sweep(const SweepArgs& a) {
   twin::SettledBedHandle bed;
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);  // writable where the file allows
-    const auto p = db::find_powder(conn, a.powder);
-    if (!p) throw InputError("--powder", fmt::format("powder '{}' not found (see `rigtwin powder list`)", a.powder));
-    const auto c = db::find_container(conn, a.container);
-    if (!c) throw InputError("--container", fmt::format("container '{}' not found (see `rigtwin container list`)", a.container));
-    powder = *p;
-    container = *c;
+    std::tie(powder, container) = find_powder_and_container(conn, a.powder, a.container);
     calibration_used = apply_calibration(conn, powder, a.calibration, o);
     if (!calibration_used.empty()) spdlog::info("contact parameters from {}", calibration_used);
     const twin::TwinBed plan = twin::plan_shared_bed(conn, ctx, powder, container, o, explicit_fill(a));

@@ -212,6 +212,25 @@ std::string simulation_text(const db::SimulationRecord& r, bool reused) {
   return s;
 }
 
+std::string parse_axes(const std::string& text) {
+  std::string axes;
+  for (const char c : text) {
+    if (c != 'x' && c != 'y' && c != 'z') throw InputError("--axes", fmt::format("expected x, y, z letters, got '{}'", text));
+    if (axes.find(c) == std::string::npos) axes += c;
+  }
+  if (axes.empty()) throw InputError("--axes", "give at least one axis");
+  return axes;
+}
+
+std::pair<db::Powder, db::Container> find_powder_and_container(db::Connection& conn, const std::string& powder,
+                                                               const std::string& container) {
+  const auto p = db::find_powder(conn, powder);
+  if (!p) throw InputError("--powder", fmt::format("powder '{}' not found (see `rigtwin powder list`)", powder));
+  const auto c = db::find_container(conn, container);
+  if (!c) throw InputError("--container", fmt::format("container '{}' not found (see `rigtwin container list`)", container));
+  return {*p, *c};
+}
+
 void add_calibration_option(CLI::App* cmd, std::string& choice) {
   cmd->add_option("--calibration", choice, "contact parameters: active (the powder's active calibration, "
                                            "`rigtwin calibrate`; the material's own where it has none), none (the "

@@ -63,6 +63,15 @@ class ProgressLine {
 /// "u_replicas", "u_extrapolation", "raw_packing_density_bulk_eq8", "correction",
 /// "extrapolated_to_s", "law", "replicas", "converged", "particles", "replica_values" [...]}.
 [[nodiscard]] nlohmann::json prediction_json(const db::PredictionRecord& record, bool reused);
+/// --axes "xz" as the distinct axis letters in order; InputError("--axes", ...) for other letters
+/// or none.
+[[nodiscard]] std::string parse_axes(const std::string& text);
+/// The --powder and --container of a command, by name or id; InputError naming the flag and where
+/// to look when one is not stored.
+[[nodiscard]] std::pair<db::Powder, db::Container> find_powder_and_container(db::Connection& conn,
+                                                                           const std::string& powder,
+                                                                           const std::string& container);
+
 /// --calibration active|none|ID (`twin run`, `sweep`, `optimize`): which contact parameters.
 void add_calibration_option(CLI::App* cmd, std::string& choice);
 /// Puts the chosen calibration's posterior means into o.contact (and its id into

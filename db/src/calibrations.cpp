@@ -7,6 +7,7 @@
 
 #include "rigtwin/db/schema.hpp"
 #include "validate.hpp"
+#include "validate_rows.hpp"
 
 namespace rigtwin::db {
 
@@ -14,16 +15,8 @@ namespace {
 
 const std::set<std::string> cCalibratedNames = {"friction", "rolling_friction", "surface_energy", "restitution"};
 
-bool row_exists(Connection& db, const char* table, std::int64_t id) {
-  Statement st = db.prepare(std::string("SELECT 1 FROM ") + table + " WHERE id = ?");
-  st.bind(1, id);
-  return st.step();
-}
-
 void validate_calibration(Connection& db, const CalibrationRecord& r) {
-  if (!row_exists(db, "powders", r.powder_id)) {
-    throw InputError("powder_id", "powders has no row " + std::to_string(r.powder_id));
-  }
+  detail::require_id(db, "powders", r.powder_id, "powder_id");
   if (r.code_version.empty()) throw InputError("code_version", "must not be empty");
   if (r.status != "complete" && r.status != "budget") throw InputError("status", "expected complete or budget");
   if (r.parameters.empty()) throw InputError("parameters", "a calibration fits at least one parameter");
@@ -44,21 +37,13 @@ void validate_calibration(Connection& db, const CalibrationRecord& r) {
   for (std::size_t i = 0; i < r.experiments.size(); ++i) {
     const CalibrationExperimentRow& e = r.experiments[i];
     const std::string where = "experiments[" + std::to_string(i) + "]";
-    if (!row_exists(db, "experiments", e.experiment_id)) {
-      throw InputError(where + ".experiment_id", "experiments has no row " + std::to_string(e.experiment_id));
-    }
+    detail::require_id(db, "experiments", e.experiment_id, where + ".experiment_id");
     for (const double v : {e.measured, e.calibrated, e.residual_z}) detail::require_finite(v, where);
     detail::require_non_negative(e.measured_u, where + ".measured_u");
     detail::require_non_negative(e.calibrated_u, where + ".calibrated_u");
   }
-  for (const std::int64_t id : r.prediction_ids) {
-    if (!row_exists(db, "twin_predictions", id)) {
-      throw InputError("prediction_ids", "twin_predictions has no row " + std::to_string(id));
-    }
-  }
-  Statement js = db.prepare("SELECT json_valid(?)");
-  js.bind(1, r.summary_json);
-  if (!js.step() || js.column_int64(0) != 1) throw InputError("summary_json", "must be valid JSON");
+  for (const std::int64_t id : r.prediction_ids) detail::require_id(db, "twin_predictions", id, "prediction_ids");
+  detail::require_json(db, r.summary_json, "summary_json");
 }
 
 CalibrationRecord read_calibration(Connection& db, Statement& st) {

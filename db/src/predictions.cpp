@@ -6,23 +6,11 @@
 
 #include "rigtwin/db/schema.hpp"
 #include "validate.hpp"
+#include "validate_rows.hpp"
 
 namespace rigtwin::db {
 
 namespace {
-
-void require_json(Connection& db, const std::string& text, const std::string& field) {
-  Statement st = db.prepare("SELECT json_valid(?)");
-  st.bind(1, text);
-  if (!st.step() || st.column_int64(0) != 1) throw InputError(field, "must be valid JSON");
-}
-
-void require_id(Connection& db, const char* table, std::optional<std::int64_t> id, const std::string& field) {
-  if (!id) return;
-  Statement st = db.prepare(std::string("SELECT 1 FROM ") + table + " WHERE id = ?");
-  st.bind(1, *id);
-  if (!st.step()) throw InputError(field, std::string(table) + " has no row " + std::to_string(*id));
-}
 
 void validate(Connection& db, const PredictionRecord& r) {
   if (r.content_hash.empty()) throw InputError("content_hash", "must not be empty");
@@ -38,15 +26,15 @@ void validate(Connection& db, const PredictionRecord& r) {
   if (r.particles < 0) throw InputError("particles", "must be >= 0");
   if (std::isfinite(r.size_error_u)) detail::require_non_negative(r.size_error_u, "size_error_u");
   if (std::isfinite(r.u_size)) detail::require_non_negative(r.u_size, "u_size");
-  require_id(db, "experiments", r.experiment_id, "experiment_id");
-  require_json(db, r.detail_json, "detail_json");
+  detail::require_id(db, "experiments", r.experiment_id, "experiment_id");
+  detail::require_json(db, r.detail_json, "detail_json");
   for (std::size_t i = 0; i < r.replica_rows.size(); ++i) {
     const PredictionReplica& x = r.replica_rows[i];
     const std::string where = "replica_rows[" + std::to_string(i) + "]";
     if (x.replica < 0) throw InputError(where + ".replica", "must be >= 0");
     if (std::isfinite(x.value) && !(x.u >= 0.0)) throw InputError(where + ".u", "must be >= 0");
-    require_id(db, "simulations", x.simulation_id, where + ".simulation_id");
-    require_json(db, x.fit_json, where + ".fit_json");
+    detail::require_id(db, "simulations", x.simulation_id, where + ".simulation_id");
+    detail::require_json(db, x.fit_json, where + ".fit_json");
   }
 }
 

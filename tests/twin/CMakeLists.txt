@@ -8,6 +8,8 @@ file(GLOB LONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_long
 if(LONG_TEST_SOURCES)
   list(REMOVE_ITEM TEST_SOURCES ${LONG_TEST_SOURCES})
 endif()
-rigtwin_add_test(test_twin SOURCES ${TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "unit;twin")
+# 300 s, not the default 120: the calibration's coverage test (5 draws, 14 rounds each) takes ~30 s
+# under ASan on 2 cores, the batch-twin tests up to a minute; a slower CI sitting must not time out.
+rigtwin_add_test(test_twin SOURCES ${TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "unit;twin" TIMEOUT 300)
 rigtwin_add_test(test_twin_long SOURCES ${LONG_TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "long;twin"
                  TIMEOUT 1800)

@@ -127,12 +127,18 @@ struct LogPosterior {
     for (Eigen::Index k = 0; k < u.size(); ++k) {
       if (!(u[k] >= 0.0 && u[k] <= 1.0)) return -std::numeric_limits<double>::infinity();
     }
+    // Every experiment's surrogate point in one predict_marginal: one cross-covariance and one
+    // triangular solve per MCMC step instead of one per experiment.
+    Eigen::MatrixXd z(static_cast<Eigen::Index>(targets->size()), map->dim());
+    for (std::size_t j = 0; j < targets->size(); ++j)
+      z.row(static_cast<Eigen::Index>(j)) = map->input(u, (*targets)[j]).transpose();
+    const GaussianProcess::Marginals g = gp->predict_marginal(z);
     double lp = 0.0;
     for (std::size_t j = 0; j < targets->size(); ++j) {
       const CalibrationTarget& t = (*targets)[j];
-      const GpPoint g = gp->predict(map->input(u, t));
-      const double var = t.measured_u * t.measured_u + std::max(g.var, 0.0) + gp->nugget_var() + twin_var[j];
-      const double r = t.measured - g.mean;
+      const auto jj = static_cast<Eigen::Index>(j);
+      const double var = t.measured_u * t.measured_u + std::max(g.var(jj), 0.0) + gp->nugget_var() + twin_var[j];
+      const double r = t.measured - g.mean(jj);
       lp += -0.5 * (r * r / var + std::log(2.0 * std::numbers::pi * var));
     }
     return lp;

@@ -23,19 +23,21 @@ double gp_matern52(double r) { return (1.0 + cGpSqrt5 * r + 5.0 / 3.0 * r * r) *
 /// s2 * this * dx_k^2 / l_k^2 needs no special case for coincident points.
 double gp_matern52_radial(double r) { return 5.0 / 3.0 * (1.0 + cGpSqrt5 * r) * std::exp(-cGpSqrt5 * r); }
 
-double gp_scaled_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& lengths) {
-  return ((a - b).array() / lengths.array()).matrix().norm();
+/// The rows of x over the length scales: the scaled distance of two points is then the plain
+/// Euclidean distance of their rows, with no temporary per pair (a copy per pair was most of the
+/// calibration's MCMC time).
+Eigen::MatrixXd gp_scaled_rows(const Eigen::MatrixXd& x, const Eigen::VectorXd& lengths) {
+  return x.array().rowwise() / lengths.transpose().array();
 }
 
 /// Correlation matrix R_ij = k(x_i, x_j) / s2 of the rows of x.
 Eigen::MatrixXd gp_correlation(const Eigen::MatrixXd& x, const Eigen::VectorXd& lengths) {
   const Eigen::Index n = x.rows();
+  const Eigen::MatrixXd xs = gp_scaled_rows(x, lengths);
   Eigen::MatrixXd r(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     r(i, i) = 1.0;
-    for (Eigen::Index j = 0; j < i; ++j) {
-      r(i, j) = r(j, i) = gp_matern52(gp_scaled_distance(x.row(i).transpose(), x.row(j).transpose(), lengths));
-    }
+    for (Eigen::Index j = 0; j < i; ++j) r(i, j) = r(j, i) = gp_matern52((xs.row(i) - xs.row(j)).norm());
   }
   return r;
 }
@@ -249,11 +251,10 @@ GaussianProcess GaussianProcess::fit(const Eigen::MatrixXd& x, const Eigen::Vect
 Eigen::MatrixXd GaussianProcess::cross_covariance(const Eigen::MatrixXd& z) const {
   if (z.cols() != x_.cols()) throw std::invalid_argument("GaussianProcess: point dimension differs from the inputs'");
   if (!z.allFinite()) throw std::invalid_argument("GaussianProcess: non-finite point");
+  const Eigen::MatrixXd xs = gp_scaled_rows(x_, hyper_.lengths), zs = gp_scaled_rows(z, hyper_.lengths);
   Eigen::MatrixXd k(x_.rows(), z.rows());
   for (Eigen::Index j = 0; j < z.rows(); ++j)
-    for (Eigen::Index i = 0; i < x_.rows(); ++i)
-      k(i, j) = hyper_.signal_var *
-                gp_matern52(gp_scaled_distance(x_.row(i).transpose(), z.row(j).transpose(), hyper_.lengths));
+    for (Eigen::Index i = 0; i < x_.rows(); ++i) k(i, j) = hyper_.signal_var * gp_matern52((xs.row(i) - zs.row(j)).norm());
   return k;
 }
 

@@ -94,14 +94,14 @@ void run_optimize(const OptimizeArgs& a) {
   twin::BayesOptOptions bo;
   bo.budget = a.budget;
   bo.batch = a.jobs;
-  // 2 d + 2 = 6 space-filling runs (the GP's 4 hyperparameters and some to judge them), but no
-  // more than a third of the budget, so that most runs go where the acquisition sends them.
-  bo.initial = a.initial > 0 ? a.initial : std::max(3, std::min(6, a.budget / 3));
+  // 40 % of the budget, 6 to 20 runs (bayes_opt.hpp, measured on docs/optimize_grid.json).
+  bo.initial = a.initial > 0 ? a.initial : twin::recommended_initial_design(a.budget, 2);
   bo.seed = a.design_seed;
   bo.explore_every = a.explore_every;
   if (a.replicas < 1) throw InputError("--replicas", "at least 1");
   if (a.budget < bo.initial) {
-    throw InputError("--budget", fmt::format("the initial design alone needs {} runs; got {}", bo.initial, a.budget));
+    throw InputError("--budget", fmt::format("the initial design alone needs {} runs; got {} (or set --initial)",
+                                             bo.initial, a.budget));
   }
   twin::TwinOptions o = make_twin_options(a.size);
   const twin::TwinContext ctx = make_twin_context(a.db, 1);
@@ -235,8 +235,8 @@ void add_optimize_command(CLI::App& root) {
   cmd->add_option("--budget", a->budget, "points (predictions) in all, the initial design included; each point "
                                          "runs --replicas beds")
       ->capture_default_str()->check(CLI::Range(1, 100000));
-  cmd->add_option("--initial", a->initial, "runs of the initial Latin hypercube (default: 2 d + 2 = 6, at most a "
-                                           "third of the budget, at least 3)")
+  cmd->add_option("--initial", a->initial, "runs of the initial Latin hypercube (default: 40 % of the budget, at "
+                                           "least 2 d + 2 = 6 and at most 20)")
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--jobs", a->jobs, "runs at once (threads, each DEM run single-threaded); each round of the "
                                      "design proposes this many")

@@ -13,3 +13,5 @@ endif()
 rigtwin_add_test(test_twin SOURCES ${TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "unit;twin" TIMEOUT 300)
 rigtwin_add_test(test_twin_long SOURCES ${LONG_TEST_SOURCES} DEPS rigtwin::twin spdlog::spdlog LABELS "long;twin"
                  TIMEOUT 1800)
+# bayes_opt_initial_test.cpp reads the DEM grid of docs/optimize_grid.json from the source tree.
+target_compile_definitions(test_twin PRIVATE RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,19 +1,19 @@
 // Issue 15 "Measured against the grid": on the twin (the small lab of twin_lab.hpp: 300 um steel,
 // 275 particles, 8 cycles, two replicas), the paper's grid — 13 frequencies (5-35 Hz in steps of
 // 2.5 Hz) x 4 amplitudes (0.1-0.4 mm), 52 predictions — against Bayesian optimisation
-// (twin/bayes_opt.hpp) over the same box with 17 runs (<= 1/3 of the grid's). The predictions are
-// at 0.5 s of vibration, inside what these short runs simulate (8 cycles: 0.23 s at 35 Hz to 1.6 s
-// at 5 Hz), so their u is the runs' own and not a 30-s extrapolation's (~0.1 for 8 readings, which
-// would make every point as good as every other). Each point is two replicas (beds of their own
-// seed), as `optimize` runs by default: one bed of 275 particles scatters by ~0.01 from point to
-// point (the vibration's chaos makes neighbouring points differ), and with one replica that
-// scatter is in no u; the grid's raw best is still a noisy pick. The reference is the grid
-// smoothed by the surrogate fitted to all 52 points. Asserted, for three design seeds: at most
-// 17 runs, and the optimum (valued on the smoothed grid) holds at least half of what the grid's
-// best gains over the grid's median point. Reported, not asserted: whether it lands within one
-// grid step (2.5 Hz, 0.1 mm) of the raw or the smoothed best, the issue's own criterion, which
-// this small, rugged twin meets in 1 of 3 seeds (docs/calibration.md "Against the grid").
-// Prints the figures as one JSON line.
+// (twin/bayes_opt.hpp) over the same box with 17 runs (<= 1/3 of the grid's; 7 initial, the CLI's
+// default). The predictions are at 0.5 s of vibration, inside what these short runs simulate (8
+// cycles: 0.23 s at 35 Hz to 1.6 s at 5 Hz), so their u is the runs' own and not a 30-s
+// extrapolation's (~0.1 for 8 readings, which would make every point as good as every other). Each
+// point is two replicas (beds of their own seed), as `optimize` runs by default: one bed of 275
+// particles scatters by ~0.01 from point to point (the vibration's chaos makes neighbouring points
+// differ), and with one replica that scatter is in no u; the grid's raw best is still a noisy pick.
+// The reference is the grid smoothed by the surrogate fitted to all 52 points. Asserted, for five
+// design seeds: at most 17 runs, and the optimum (valued on the smoothed grid) holds at least half
+// of what the grid's best gains over the grid's median point. Reported, not asserted: whether it
+// lands within one grid step (2.5 Hz, 0.1 mm) of the raw or the smoothed best, the issue's own
+// criterion, which this small, rugged twin meets in 2 of 5 seeds (docs/calibration.md "Against the
+// grid"). Prints the figures as one JSON line.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -93,12 +93,12 @@ TEST(OptimizeAgainstTheGrid, GainsMostOfTheGridsBestWithAThirdOfItsRuns) {
   const double median = smoothed_grid[smoothed_grid.size() / 2];
 
   nlohmann::json seeds = nlohmann::json::array();
-  for (const std::uint64_t seed : {1U, 2U, 3U}) {
+  for (const std::uint64_t seed : {1U, 2U, 3U, 4U, 5U}) {
     int evaluations = 0;
     twin::BayesOptOptions bo;
     bo.budget = 17;
     bo.batch = 2;
-    bo.initial = 5;  // the CLI's default for a budget of 17 (cmd_optimize.cpp)
+    bo.initial = 7;  // the CLI's default for a budget of 17 (cmd_optimize.cpp)
     bo.seed = seed;
     nlohmann::json runs = nlohmann::json::array();
     auto evaluate = [&](const Eigen::MatrixXd& unit) {

@@ -254,6 +254,11 @@ double probability_better_elsewhere(const GaussianProcess& gp, const Eigen::Vect
   return static_cast<double>(better) / draws;
 }
 
+int recommended_initial_design(int budget, int dim) {
+  if (budget < 1 || dim < 1) throw std::invalid_argument("recommended_initial_design: budget and dim must be >= 1");
+  return std::clamp((2 * budget + 4) / 5, 2 * dim + 2, 10 * dim);  // ceil(0.4 budget)
+}
+
 BayesOptResult maximize(const BatchEvaluator& evaluate, int dim, const BayesOptOptions& options) {
   if (dim < 1) throw std::invalid_argument("maximize: dim must be >= 1");
   if (options.batch < 1) throw std::invalid_argument("maximize: batch must be >= 1");

@@ -68,6 +68,17 @@ struct Evaluation {
 /// Evaluates the rows of unit_points (each in [0,1]^d); one Evaluation per row, in order.
 using BatchEvaluator = std::function<std::vector<Evaluation>(const Eigen::MatrixXd& unit_points)>;
 
+/// The initial design a caller should ask for with `budget` evaluations in `dim` dimensions: 40 %
+/// of the budget, at least 2 dim + 2 (the GP's dim lengths, signal and nugget identifiable) and at
+/// most 10 dim (Loeppky, Sacks & Welch 2009, Technometrics 51, 366); a budget below 2 dim + 2 is
+/// too small for the rule (the caller refuses it or sets the initial design itself).
+/// Measured on a 2-D DEM response (the grid of docs/optimize_grid.json as the truth, budget 17,
+/// batch 2, 30 seeds; tests/twin/bayes_opt_initial_test.cpp): 5 initial runs put the optimum within
+/// one grid step of the truth's best for ~60 % of seeds, 7 (this rule) for ~85 %: with fewer than
+/// ~2 dim + 3 runs the first fits' lengths are wrong and EI spends the budget on their artefacts.
+/// Throws std::invalid_argument unless budget >= 1 and dim >= 1.
+[[nodiscard]] int recommended_initial_design(int budget, int dim);
+
 struct BayesOptOptions {
   int budget = 17;  ///< total evaluations, prior ones included
   /// Size of the initial maximin LHS design (prior points count towards it). 0: min(2 d + 2, budget)

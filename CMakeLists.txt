@@ -73,6 +73,7 @@ endif()
 
 # Libraries, one per top-level folder; dependencies run one way:
 #   model  <-  sim, daq, db  <-  record (daq + db), twin (sim + daq + db)  <-  report  <-  app
+#   monitor (the live page's HTTP server; Boost only)  <-  app
 add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(daq)
@@ -80,6 +81,7 @@ add_subdirectory(db)
 add_subdirectory(record)
 add_subdirectory(twin)
 add_subdirectory(report)
+add_subdirectory(monitor)
 add_subdirectory(app)
 
 # Installed layout, the CMake package and the .deb (cmake/RigtwinInstall.cmake, docs/install.md).

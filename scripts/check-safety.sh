@@ -1,15 +1,18 @@
 #!/usr/bin/env bash
 # Static half of the security promises (docs/reliability.md), run by CTest (safety_check) and so
-# by CI. Fails, naming file:line, if first-party code (model sim daq db record twin report app):
+# by CI. Fails, naming file:line, if first-party code (model sim daq db record twin report monitor
+# app):
 #   1. runs a shell or another program (system, popen, exec*, posix_spawn, wordexp: no ~ or $
 #      expansion of paths either);
-#   2. opens a listening socket (listen, an Asio acceptor) — the tcp: source is a client;
+#   2. opens a listening socket (listen, an Asio acceptor) anywhere but the live monitor's one
+#      server, monitor/src/http_server.cpp (issue 17: read-only, loopback unless a token is
+#      given; its promises are tested in tests/monitor) — the tcp: source is a client;
 #   3. builds SQL text out of values: a prepare()/exec()/Statement() argument that concatenates
 #      (+, fmt::format, to_string) anything but the allow-listed identifiers below, each a
 #      compile-time constant of our own. Values always go through bound parameters.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-read -r -a dirs <<< "${CHECK_SAFETY_DIRS:-model sim daq db record twin report app}"
+read -r -a dirs <<< "${CHECK_SAFETY_DIRS:-model sim daq db record twin report monitor app}"
 fail=0
 report() { echo "check-safety: $1"; fail=1; }
 
@@ -18,8 +21,13 @@ code_grep() { grep -rnE --include='*.cpp' --include='*.hpp' "$1" "${dirs[@]}" | 
 
 while IFS= read -r hit; do [ -n "$hit" ] && report "runs a program or expands a path: $hit"; done < <(
   code_grep '(^|[^_[:alnum:]])(std::)?(system|popen|wordexp|execl|execlp|execle|execv|execvp|execvpe|posix_spawnp?)\s*\(')
+listener=monitor/src/http_server.cpp
 while IFS= read -r hit; do [ -n "$hit" ] && report "listens: $hit"; done < <(
-  code_grep '(::|[^_[:alnum:]])listen\s*\(|acceptor')
+  code_grep '(::|[^_[:alnum:]])listen\s*\(|acceptor' | grep -v "^$listener:")
+# ... and that one listener binds the loopback address unless a token is set.
+if [ -f "$listener" ] && ! grep -q 'is_loopback_address(options.address) && options.token.empty()' "$listener"; then
+  report "$listener: the non-loopback-needs-a-token check is gone"
+fi
 
 # SQL built from pieces: a prepare()/exec()/Statement() call, or an SQL literal (SELECT, INSERT,
 # UPDATE, DELETE, ...), concatenated with something. Allowed splices (identifiers, never values):
@@ -51,4 +59,4 @@ if grep -nE '"SELECT \* FROM \\"" \+ table' db/src/table_export.cpp >/dev/null 2
 fi
 
 if [ "$fail" -ne 0 ]; then exit 1; fi
-echo "check-safety: ok (no shell or exec, no listening socket, SQL values only bound)"
+echo "check-safety: ok (no shell or exec, one listener (the monitor's), SQL values only bound)"

@@ -6,12 +6,13 @@
 #         std::thread, not OpenMP — test_daq (the recorder's bounded queue; the serial, TCP and
 #         replay sources, single-threaded Asio loops, against peer threads in the tests), test_db
 #         (run liveness across threads and processes, the crash tests) and test_record (the
-#         recorder's reader/writer thread pair in-process). The DEM core's OpenMP threads are not
+#         recorder's reader/writer thread pair in-process) and test_monitor (the monitor's HTTP
+#         server: its Asio thread against the tests' client threads). The DEM core's OpenMP threads are not
 #         run under TSan: libgomp is not instrumented, so TSan cannot see its barriers and reports
 #         false races; their determinism tests (tests/sim) check them instead. That also leaves
 #         out `sweep --jobs` (a std::thread pool, but each point a DEM run inside libgomp, and the
 #         whole DEM core and app to build under TSan for it): see docs/reliability.md.
-#   asan-fast  the model, daq, db and recorder-thread suites under asan (no DEM core, no
+#   asan-fast  the model, daq, db, recorder-thread and monitor suites under asan (no DEM core, no
 #         instrumented rigtwin): about a third of the full asan build, for a quick check by hand
 #   all   asan, then tsan: what CI runs (.ci/run)
 #   scripts/run-sanitizers.sh [asan|asan-fast|tsan|all] [ctest arguments]   (default all)
@@ -42,12 +43,12 @@ build_and_test() {
 scripts/install-deps.sh
 CTEST_ARGS=("${@:2}")
 case "$which" in
-  asan) build_and_test asan asan rigtwin test_model test_daq test_db test_record test_twin test_report test_app test_sim ;;
-  asan-fast) build_and_test asan asan-fast test_model test_daq test_db test_record ;;
-  tsan) build_and_test tsan tsan test_daq test_db test_record ;;
+  asan) build_and_test asan asan rigtwin test_model test_daq test_db test_record test_twin test_report test_monitor test_app test_sim ;;
+  asan-fast) build_and_test asan asan-fast test_model test_daq test_db test_record test_monitor ;;
+  tsan) build_and_test tsan tsan test_daq test_db test_record test_monitor ;;
   all)
-    build_and_test asan asan rigtwin test_model test_daq test_db test_record test_twin test_report test_app test_sim
-    build_and_test tsan tsan test_daq test_db test_record
+    build_and_test asan asan rigtwin test_model test_daq test_db test_record test_twin test_report test_monitor test_app test_sim
+    build_and_test tsan tsan test_daq test_db test_record test_monitor
     ;;
   *) echo "usage: $0 [asan|asan-fast|tsan|all] [ctest arguments]" >&2; exit 2 ;;
 esac

@@ -20,7 +20,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "rigtwin/twin/bayes_opt.hpp"
 #include "rigtwin/twin/gaussian_process.hpp"
@@ -31,8 +34,35 @@ namespace rigtwin::test {
 namespace {
 
 constexpr double cGridALo_mm = 0.1, cGridAHi_mm = 0.4, cGridFLo_hz = 5.0, cGridFHi_hz = 35.0;
-constexpr double cGridDuration_s = 0.5;
-constexpr int cGridReplicas = 2;  // the CLI's default (cmd_optimize.cpp)
+/// The twin the grid is measured on. By default the small lab above (what `ctest --preset long`
+/// runs). RIGTWIN_GRID_TWIN=default: the twin `rigtwin optimize` runs with its defaults (about 800
+/// particles, up to 30 cycles with the stop rule, predictions extrapolated to 30 s, two replicas)
+/// over three design seeds, the comparison docs/calibration.md reports separately (about an hour on
+/// 2 cores):
+///   RIGTWIN_GRID_TWIN=default build/tests/twin/test_twin_long --gtest_filter='OptimizeAgainstTheGrid*'
+struct GridTwin {
+  twin::TwinOptions bed, run;
+  double duration_s = 0.5;
+  int replicas = 2;  // the CLI's default (cmd_optimize.cpp)
+  std::vector<std::uint64_t> seeds{1, 2, 3, 4, 5};
+  std::string name = "small";
+};
+
+GridTwin grid_twin() {
+  GridTwin t;
+  const char* which = std::getenv("RIGTWIN_GRID_TWIN");
+  if (which != nullptr && std::string(which) == "default") {
+    t.bed = twin::TwinOptions{};
+    t.run = twin::TwinOptions{};
+    t.duration_s = 30.0;
+    t.seeds = {1, 2, 3};
+    t.name = "default";
+  } else {
+    t.bed = small_options();
+    t.run = predict_options();
+  }
+  return t;
+}
 
 bool within_one_step(double a_mm, double f_hz, double a_ref_mm, double f_ref_hz) {
   return std::abs(f_hz - f_ref_hz) <= 2.5 + 1e-9 && std::abs(a_mm - a_ref_mm) <= 0.1 + 1e-9;
@@ -51,7 +81,10 @@ std::vector<twin::TwinRunRequest> grid_requests(const std::vector<std::pair<doub
 
 TEST(OptimizeAgainstTheGrid, GainsMostOfTheGridsBestWithAThirdOfItsRuns) {
   SettledLab lab;
-  const twin::TwinOptions o = predict_options();
+  const GridTwin setup = grid_twin();
+  const twin::TwinOptions o = setup.run;
+  const int replicas = setup.replicas;
+  const double duration_s = setup.duration_s;
   const twin::TwinContext ctx = lab.context();
   twin::BatchOptions batch;
   batch.jobs = 2;
@@ -59,16 +92,16 @@ TEST(OptimizeAgainstTheGrid, GainsMostOfTheGridsBestWithAThirdOfItsRuns) {
   for (int ia = 0; ia < 4; ++ia) {
     for (int jf = 0; jf < 13; ++jf) grid.emplace_back(0.1 + 0.1 * ia, 5.0 + 2.5 * jf);
   }
-  // Two beds per point (replicas 0 and 1): their scatter is each prediction's run-to-run u.
+  // `replicas` beds per point (replicas 0, 1, ...): their scatter is each prediction's run-to-run u.
   const db::Powder powder = *db::find_powder(lab.conn(), "steel300");
   const db::Container container = *db::find_container(lab.conn(), "c30");
-  std::vector<twin::TwinOptions> per_replica(cGridReplicas, small_options());
-  for (int k = 0; k < cGridReplicas; ++k) per_replica[static_cast<std::size_t>(k)].replica = k;
-  const twin::TwinBed plan = twin::plan_shared_bed(lab.conn(), ctx, powder, container, small_options());
+  std::vector<twin::TwinOptions> per_replica(static_cast<std::size_t>(replicas), setup.bed);
+  for (int k = 0; k < replicas; ++k) per_replica[static_cast<std::size_t>(k)].replica = k;
+  const twin::TwinBed plan = twin::plan_shared_bed(lab.conn(), ctx, powder, container, setup.bed);
   const std::vector<twin::SettledBedHandle> beds =
       twin::ensure_settled_beds(lab.conn(), ctx, powder, container, plan, per_replica, 2);
   const std::vector<twin::PointPrediction> g =
-      twin::predict_points(lab.conn(), ctx, beds, o, grid_requests(grid), cGridDuration_s, batch);
+      twin::predict_points(lab.conn(), ctx, beds, o, grid_requests(grid), duration_s, batch);
   std::size_t best = 0;
   for (std::size_t i = 1; i < g.size(); ++i) best = g[i].value > g[best].value ? i : best;
   // The grid smoothed: the same surrogate fitted to all 52 grid predictions, and its maximum.
@@ -93,7 +126,7 @@ TEST(OptimizeAgainstTheGrid, GainsMostOfTheGridsBestWithAThirdOfItsRuns) {
   const double median = smoothed_grid[smoothed_grid.size() / 2];
 
   nlohmann::json seeds = nlohmann::json::array();
-  for (const std::uint64_t seed : {1U, 2U, 3U, 4U, 5U}) {
+  for (const std::uint64_t seed : setup.seeds) {
     int evaluations = 0;
     twin::BayesOptOptions bo;
     bo.budget = 17;
@@ -107,7 +140,7 @@ TEST(OptimizeAgainstTheGrid, GainsMostOfTheGridsBestWithAThirdOfItsRuns) {
         pts.emplace_back(cGridALo_mm + unit(r, 0) * (cGridAHi_mm - cGridALo_mm),
                          cGridFLo_hz + unit(r, 1) * (cGridFHi_hz - cGridFLo_hz));
       }
-      const auto preds = twin::predict_points(lab.conn(), ctx, beds, o, grid_requests(pts), cGridDuration_s, batch);
+      const auto preds = twin::predict_points(lab.conn(), ctx, beds, o, grid_requests(pts), duration_s, batch);
       std::vector<twin::Evaluation> out;
       for (std::size_t i = 0; i < preds.size(); ++i) {
         out.push_back({preds[i].value, preds[i].u_random});
@@ -143,6 +176,9 @@ TEST(OptimizeAgainstTheGrid, GainsMostOfTheGridsBestWithAThirdOfItsRuns) {
                   {"u", g[i].u}, {"u_random", g[i].u_random}, {"fallback", g[i].fallback}});
   }
   const nlohmann::json report{
+      {"twin", setup.name},
+      {"replicas", replicas},
+      {"duration_s", duration_s},
       {"grid_runs", g.size()},
       {"grid_best", {{"amplitude_mm", grid[best].first}, {"frequency_hz", grid[best].second},
                      {"value", g[best].value}}},

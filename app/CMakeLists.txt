@@ -3,7 +3,7 @@
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_executable(rigtwin ${APP_SOURCES})
 target_link_libraries(rigtwin PRIVATE rigtwin::model rigtwin::sim rigtwin::daq rigtwin::db rigtwin::record
-  rigtwin::twin rigtwin::report CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  rigtwin::twin rigtwin::report rigtwin::monitor CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 # The commit at configure time goes into every simulation's code_version (and its content hash,
 # so a stored twin run is reused only by the same code; reconfigure after pulling).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

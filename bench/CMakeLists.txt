@@ -45,5 +45,12 @@ if(RIGTWIN_BUILD_TESTS)
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/twin_size_smoke
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/twin_size_smoke.cmake)
     set_tests_properties(twin_size_study_smoke PROPERTIES LABELS "bench;long" TIMEOUT 600)
+    # The live monitor's load benchmark (issue 17, docs/monitor.md "Measured") on a small log:
+    # that it runs and reports, not its figures (~15 s).
+    add_test(NAME monitor_load_smoke
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/monitor_load.py --rigtwin $<TARGET_FILE:rigtwin>
+                     --repeats 2 --rows 20000 --latency-s 3)
+    set_tests_properties(monitor_load_smoke PROPERTIES LABELS "bench;long" TIMEOUT 300
+                         PASS_REGULAR_EXPRESSION "\"ratio_u\"")
   endif()
 endif()

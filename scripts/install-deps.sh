@@ -5,6 +5,7 @@ set -euo pipefail
 PKGS=(cmake ninja-build g++ pkg-config sqlite3
       libeigen3-dev libsqlite3-dev libboost-dev libspdlog-dev libfmt-dev
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+      libjs-chart.js  # Chart.js, built into the live monitor's page (monitor/)
       libnlopt-cxx-dev  # the calibration's surrogate and the optimiser (twin/)
       libgtest-dev libgmock-dev libbenchmark-dev
       help2man  # man pages from --help (cmake/RigtwinMan.cmake)

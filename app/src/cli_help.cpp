@@ -22,6 +22,7 @@ std::string value_type(const std::string& name, const std::string& description) 
   if (name == "--log" || name == "--log-out" || name == "--out" || name == "--scene") return "FILE";
   if (name == "--samples") return "HZ:HZ,...";
   if (name == "--dt-s") return "SECONDS|auto";
+  if (name == "--serve") return "[ADDR:]PORT";
   static constexpr std::array<std::string_view, 11> cIntegers = {
       "--experiment", "--run", "--simulation", "--replicas", "--jobs", "--threads", "--seed", "--particles",
       "--count", "--id", "--required-heights"};
@@ -110,7 +111,9 @@ const std::map<std::string, std::string>& command_examples() {
       {"container add", "rigtwin container add --db lab.db --name jar30 --diameter-mm 30 --height-mm 60"},
       {"container list", "rigtwin container list --db lab.db --json"},
       {"daq", "rigtwin daq record --source 'virtual:?table=top&fx=30&ax_mm=0.5' --db lab.db --duration-s 2"},
-      {"daq record", "rigtwin daq record --source serial:/dev/ttyUSB0?baud=115200 --db lab.db --experiment 3 --duration-s 30"},
+      {"daq record", "rigtwin daq record --source serial:/dev/ttyUSB0?baud=115200 --db lab.db --experiment 3 --duration-s 30 "
+                     "--serve 8080"},
+      {"monitor", "rigtwin monitor --db lab.db --serve 0.0.0.0:8080 --token"},
       {"daq runs", "rigtwin daq runs --db lab.db --json"},
       {"daq simulate", "rigtwin daq simulate --source 'virtual:?table=top&fx=30&ax_mm=0.5' --out virtual.csv"},
       {"daq analyze", "rigtwin daq analyze --log examples/logs/virtual-30hz.csv --json"},

@@ -241,11 +241,15 @@ void run_calibrate(const CalibrateArgs& a) {
       nlohmann::json row{{"theta", res.thetas[i]}};
       nlohmann::json preds = nlohmann::json::array();
       for (const auto& p : res.predictions[i]) {
-        preds.push_back({{"value", p.value}, {"u", p.u}, {"fallback", p.prediction_id == 0},
+        preds.push_back({{"value", p.value}, {"u", p.u}, {"u_random", p.u_random}, {"fallback", p.prediction_id == 0},
                          {"prediction_id", p.prediction_id > 0 ? nlohmann::json(p.prediction_id) : nlohmann::json()}});
       }
       row["predictions"] = preds;
       design.push_back(row);
+    }
+    nlohmann::json targets_json = nlohmann::json::array();
+    for (const twin::CalibrationTarget& t : targets) {
+      targets_json.push_back({{"experiment_id", t.experiment_id}, {"condition", t.condition}});
     }
     nlohmann::json names = nlohmann::json::array();
     for (const auto& p : params) names.push_back(p.name);
@@ -259,7 +263,11 @@ void run_calibrate(const CalibrateArgs& a) {
         {"surrogate_check", {{"runs", res.surrogate.runs}, {"rmse", res.surrogate.rmse},
                              {"fraction_within_2sd", res.surrogate.fraction_within_2sd},
                              {"max_abs_z", res.surrogate.max_abs_z}, {"method", "leave-one-out"}}},
-        {"design", design}};
+        {"design", design},
+        // What the live twin needs to rebuild this surrogate (twin/calibrated_surrogate.hpp).
+        {"design_seed", a.design_seed},
+        {"condition_names", {"amplitude_mm", "frequency_hz"}},
+        {"targets", targets_json}};
     rec.summary_json = summary.dump();
     rec.id = db::insert_calibration(conn, rec);
     rec = db::get_calibration(conn, rec.id);

@@ -13,6 +13,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "live_monitor.hpp"
 #include "rigtwin/record/recorder.hpp"
 #include "db_cli.hpp"
 #include "rigtwin/daq/log_format.hpp"
@@ -30,6 +31,7 @@ struct DaqArgs {
   std::string experiment, duration_s, log_out, out, start_time, queue_mb, lock_timeout_s;
   bool quiet = false;
   bool json = false;
+  ServeFlags serve;
 };
 
 void run_record(const DaqArgs& a) {
@@ -56,11 +58,21 @@ void run_record(const DaqArgs& a) {
     if (s > 86400) throw InputError("--lock-timeout-s", fmt::format("at most 86400 s, got {}", a.lock_timeout_s));
     o.busy_timeout_ms = static_cast<int>(std::lround(s * 1000));
   }
+  // The server first: a port in use or a missing --token fails before anything is recorded.
+  std::unique_ptr<LiveMonitor> live;
+  if (!a.serve.serve.empty()) {
+    live = std::make_unique<LiveMonitor>(a.serve, a.source);
+    attach_live_twin(live->status(), a.db, o.experiment_id);
+    o.observer = live.get();
+  } else if ((a.serve.token_option && a.serve.token_option->count() > 0) || !a.serve.fit_window_s.empty()) {
+    throw InputError("--serve", "--token and --fit-window-s are for the live monitor: give --serve [ADDR:]PORT too");
+  }
   record::RecordResult r;
   with_db_errors([&] { r = record::record_run(o); }, {{o.db, "--db"}, {o.log_out, "--log-out"}});
   if (a.json) {
     print_json({{"run_id", r.run_id}, {"status", r.status}, {"samples", r.samples}, {"values", r.values},
-                {"bad_lines", r.bad_lines}, {"events", r.events}, {"stream_duration_s", r.stream_s},
+                {"bad_lines", r.bad_lines}, {"events", r.events}, {"gaps", r.gaps}, {"reconnects", r.reconnects},
+                {"stream_duration_s", r.stream_s},
                 {"wall_time_s", r.wall_s}, {"stale_runs_aborted", r.stale_runs_aborted}, {"db", a.db},
                 {"backpressure_events", r.backpressure_events}, {"read_paused_s", r.read_paused_s},
                 {"queue_high_water_bytes", r.queue_high_water_bytes}});
@@ -71,6 +83,7 @@ void run_record(const DaqArgs& a) {
                              r.run_id, r.status, r.samples, r.values, r.stream_s, r.bad_lines, r.events);
   }
   if (r.signal != 0) {  // conventional 128 + signal, after everything is flushed and closed
+    live.reset();  // std::exit does not unwind: stop the server's thread first
     std::cout.flush();
     std::exit(128 + r.signal);
   }
@@ -169,6 +182,7 @@ void add_daq_command(CLI::App& root) {
   rec->add_option("--lock-timeout-s", args->lock_timeout_s, "wait this long for another process's write lock at "
                                                           "start (s, default 5)");
   rec->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  add_serve_options(rec, args->serve);
   rec->add_flag("--json", args->json, "print the summary as JSON");
   rec->callback([args] { run_record(*args); });
 

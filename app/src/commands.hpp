@@ -19,6 +19,7 @@ void add_twin_command(CLI::App& root);        // cmd_twin.cpp       (db -> sim -
 void add_sweep_command(CLI::App& root);       // cmd_sweep.cpp      (parameter grids)
 void add_calibrate_command(CLI::App& root);   // cmd_calibrate.cpp  (contact parameters, issue 15)
 void add_optimize_command(CLI::App& root);    // cmd_optimize.cpp   (best vibration, issue 15)
+void add_monitor_command(CLI::App& root);     // cmd_monitor.cpp    (live page, issue 17)
 void add_report_command(CLI::App& root);      // cmd_report.cpp     (HTML report)
 void add_export_command(CLI::App& root);      // cmd_export.cpp     (CSV, VTK)
 void add_demo_command(CLI::App& root);        // cmd_demo.cpp       (the main job)

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   rigtwin::app::add_sweep_command(root);
   rigtwin::app::add_calibrate_command(root);
   rigtwin::app::add_optimize_command(root);
+  rigtwin::app::add_monitor_command(root);
   rigtwin::app::add_report_command(root);
   rigtwin::app::add_export_command(root);
   rigtwin::app::add_demo_command(root);

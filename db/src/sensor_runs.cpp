@@ -264,21 +264,85 @@ std::vector<double> SensorRunData::channel_values_m(std::size_t c) const {
   return v;
 }
 
-SensorRunData load_sensor_run(Connection& db, std::int64_t run_id) {
+namespace {
+
+/// A run's row, what load_sensor_run and sensor_run_progress both start from, into their fields.
+void read_run_header(Connection& db, std::int64_t run_id, SensorRunInfo& info, RunStatus& status,
+                     std::uint64_t& quarantined) {
   Statement run = db.prepare(
       "SELECT source_uri, experiment_id, channels, tick_resolution_s, metadata_json, status, "
       "(SELECT count(*) FROM sensor_quarantine WHERE run_id = r.id) FROM sensor_runs r WHERE id = ?");
   run.bind(1, run_id);
   if (!run.step()) throw InputError("--run", "sensor run " + std::to_string(run_id) + " not found");
+  info.source_uri = run.column_text(0);
+  info.experiment_id = run.column_optional_int64(1);
+  info.channels = split_channels(run.column_text(2));
+  info.tick_resolution_s = run.column_double(3);
+  info.metadata_json = run.column_text(4);
+  status = run_status_from_string(run.column_text(5));
+  quarantined = static_cast<std::uint64_t>(run.column_int64(6));
+}
+
+/// A stored sample's blob holds one little-endian double per channel; anything else is a corrupt file.
+void check_sample_size(Connection& db, std::int64_t run_id, std::size_t bytes, std::size_t channels) {
+  if (bytes == channels * 8) return;
+  throw Error(11 /* SQLITE_CORRUPT */, db.file(),
+              db.file() + ": sensor run " + std::to_string(run_id) + " has a sample of " + std::to_string(bytes) +
+                  " bytes, expected " + std::to_string(channels * 8));
+}
+
+}  // namespace
+
+SensorRunProgress sensor_run_progress(Connection& db, std::int64_t run_id) {
+  SensorRunProgress p;
+  p.run_id = run_id;
+  read_run_header(db, run_id, p.info, p.status, p.quarantined);
+  Statement last = db.prepare("SELECT max(seq) FROM sensor_samples WHERE run_id = ?");  // the primary key's end
+  last.bind(1, run_id);
+  last.step();
+  p.last_seq = last.column_optional_int64(0).value_or(-1);
+  Statement ev = db.prepare("SELECT kind, count(*) FROM sensor_events WHERE run_id = ? GROUP BY kind");
+  ev.bind(1, run_id);
+  while (ev.step()) {
+    const std::string kind = ev.column_text(0);
+    const auto n = static_cast<std::uint64_t>(ev.column_int64(1));
+    p.events += n;
+    if (kind == "gap" || kind == "dropout") p.gaps += n;
+    if (kind == "reconnect") p.reconnects += n;
+    if (kind == "backpressure") p.backpressure_events += n;
+  }
+  return p;
+}
+
+std::optional<std::int64_t> newest_sensor_run(Connection& db) {
+  Statement st = db.prepare("SELECT max(id) FROM sensor_runs");
+  st.step();
+  return st.column_optional_int64(0);
+}
+
+SensorSampleChunk load_sensor_samples_after(Connection& db, std::int64_t run_id, std::size_t channels,
+                                            std::int64_t after_seq, std::size_t max_rows) {
+  SensorSampleChunk chunk;
+  chunk.last_seq = after_seq;
+  // The primary key (run_id, seq) makes this a range scan from where the reader stopped.
+  Statement st = db.prepare("SELECT seq, tick, values_le FROM sensor_samples WHERE run_id = ? AND seq > ? "
+                            "ORDER BY seq LIMIT ?");
+  st.bind(1, run_id).bind(2, after_seq).bind(3, static_cast<std::int64_t>(max_rows));
+  while (st.step()) {
+    const auto blob = st.column_blob(2);
+    check_sample_size(db, run_id, blob.size(), channels);
+    chunk.values_m.resize(chunk.values_m.size() + channels);
+    unpack_le(blob, chunk.values_m.data() + chunk.values_m.size() - channels);
+    chunk.ticks.push_back(st.column_int64(1));
+    chunk.last_seq = st.column_int64(0);
+  }
+  return chunk;
+}
+
+SensorRunData load_sensor_run(Connection& db, std::int64_t run_id) {
   SensorRunData data;
   data.run_id = run_id;
-  data.info.source_uri = run.column_text(0);
-  data.info.experiment_id = run.column_optional_int64(1);
-  data.info.channels = split_channels(run.column_text(2));
-  data.info.tick_resolution_s = run.column_double(3);
-  data.info.metadata_json = run.column_text(4);
-  data.status = run_status_from_string(run.column_text(5));
-  data.quarantined = static_cast<std::uint64_t>(run.column_int64(6));
+  read_run_header(db, run_id, data.info, data.status, data.quarantined);
   const std::size_t nc = data.info.channels.size();
 
   Statement count = db.prepare("SELECT count(*) FROM sensor_samples WHERE run_id = ?");
@@ -292,11 +356,11 @@ SensorRunData load_sensor_run(Connection& db, std::int64_t run_id) {
   Statement st = db.prepare("SELECT tick, values_le FROM sensor_samples WHERE run_id = ? ORDER BY seq");
   st.bind(1, run_id);
   while (st.step()) {
+    // Rows a recorder committed after the count (the two statements read two WAL snapshots):
+    // the run as it was at the count, a whole prefix, not a corrupt file.
+    if (ticks.size() >= rows) break;
     const auto blob = st.column_blob(1);
-    if (blob.size() != nc * 8 || ticks.size() >= rows)
-      throw Error(11 /* SQLITE_CORRUPT */, db.file(),
-                  db.file() + ": sensor run " + std::to_string(run_id) + " has a sample of " +
-                      std::to_string(blob.size()) + " bytes, expected " + std::to_string(nc * 8));
+    check_sample_size(db, run_id, blob.size(), nc);
     unpack_le(blob, values.data() + ticks.size() * nc);
     ticks.push_back(st.column_int64(0));
   }

@@ -327,6 +327,39 @@ bool is_loopback_address(const std::string& address) {
   return a.is_loopback();
 }
 
+ServeAddress parse_serve_address(const std::string& text) {
+  const auto fail = [&](const std::string& why) {
+    return ServeError("'" + text + "': " + why + " (expected PORT, ADDR:PORT or [IPv6]:PORT, e.g. 8080 or 127.0.0.1:8080)");
+  };
+  ServeAddress out;
+  std::string port_text = text;
+  if (!text.empty() && text.front() == '[') {
+    const std::size_t close = text.find(']');
+    if (close == std::string::npos || close + 1 >= text.size() || text[close + 1] != ':') throw fail("bad [IPv6]:PORT");
+    out.address = text.substr(1, close - 1);
+    port_text = text.substr(close + 2);
+  } else if (const std::size_t colon = text.rfind(':'); colon != std::string::npos) {
+    if (text.find(':') != colon) throw fail("an IPv6 address needs brackets");
+    out.address = text.substr(0, colon);
+    port_text = text.substr(colon + 1);
+  }
+  if (port_text.empty() || port_text.size() > 5 ||
+      port_text.find_first_not_of("0123456789") != std::string::npos || std::stoul(port_text) > 65535) {
+    throw fail("the port must be a number from 0 to 65535");
+  }
+  out.port = static_cast<std::uint16_t>(std::stoul(port_text));
+  (void)is_loopback_address(out.address);  // throws for a name or a malformed address
+  return out;
+}
+
+void check_token(const std::string& token) {
+  if (token.size() < 16 || token.size() > 256 ||
+      token.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._~-") != std::string::npos) {
+    throw ServeError("a token must be 16 to 256 characters of A-Z a-z 0-9 . _ ~ - (it travels in the page's URL); "
+                     "give --token alone for a random one");
+  }
+}
+
 std::string random_token() {
   std::random_device rd;
   std::string out;

@@ -93,6 +93,8 @@ class WriterThread {
   /// After join(): the failure that stopped writing, if any.
   [[nodiscard]] std::exception_ptr error() const { return mError; }
   [[nodiscard]] bool failed() const noexcept { return mFailed.load(); }
+  /// Channel values committed so far (any thread).
+  [[nodiscard]] std::uint64_t committed_values() const noexcept { return mCommitted.load(std::memory_order_relaxed); }
 
  private:
   void run() {
@@ -103,11 +105,14 @@ class WriterThread {
           if (mQueue.drained()) break;
           // A source gone quiet must not leave the last rows uncommitted (kill -9 would lose them).
           guarded([&] { mWriter.flush(); });
+          mCommitted.store(mWriter.samples_written(), std::memory_order_relaxed);
           continue;
         }
         write(*batch);
+        mCommitted.store(mWriter.samples_written(), std::memory_order_relaxed);
       }
       guarded([&] { mWriter.flush(); });
+      mCommitted.store(mWriter.samples_written(), std::memory_order_relaxed);
     } catch (...) {
       mError = std::current_exception();
       mFailed.store(true);
@@ -168,6 +173,7 @@ class WriterThread {
   std::thread mThread;
   std::exception_ptr mError;
   std::atomic<bool> mFailed{false};
+  std::atomic<std::uint64_t> mCommitted{0};
   std::int64_t mLastTick = 0;
 };
 
@@ -253,6 +259,22 @@ RecordResult record_run(const RecordOptions& opt) {
   std::uint64_t progress_samples = 0;
   bool done = false;
   std::string status = "complete";
+  record::RecordObserver* const observer = opt.observer;
+  auto progress = [&] {
+    RecordProgress p;
+    p.run_id = result.run_id;
+    p.samples_read = result.samples;
+    const std::size_t width = source->channels().empty() ? 1 : source->channels().size();
+    p.samples_stored = writer_thread ? writer_thread->committed_values() / width : 0;
+    p.bad_lines = result.bad_lines;
+    p.events = result.events;
+    p.gaps = result.gaps;
+    p.reconnects = result.reconnects;
+    p.backpressure_events = backpressure.events();
+    p.read_paused_s = backpressure.paused_s();
+    p.queue_bytes = queue.bytes();
+    return p;
+  };
 
   auto create_run = [&](const std::vector<daq::Channel>& channels, double resolution) {
     db::SensorRunInfo info;
@@ -277,6 +299,7 @@ RecordResult record_run(const RecordOptions& opt) {
     early_events.clear();
     writer_thread = std::make_unique<WriterThread>(*writer, log_writer.get(), queue);
     writer_thread->start();
+    if (observer) observer->on_run_started(result.run_id, channels, resolution);
   };
   // Ends the writer thread after it has written everything queued; rethrows nothing.
   auto drain_writer = [&] {
@@ -314,6 +337,11 @@ RecordResult record_run(const RecordOptions& opt) {
       result.values += rows * batch.samples.width();
       result.bad_lines += batch.errors.size();
       result.events += batch.events.size();
+      for (const auto& e : batch.events) {
+        if (e.kind == daq::EventKind::gap || e.kind == daq::EventKind::dropout) ++result.gaps;
+        if (e.kind == daq::EventKind::reconnect) ++result.reconnects;
+      }
+      if (observer && writer && rows > 0) observer->on_samples(batch.samples, rows);
       if (batch.finished) done = true;
       if (writer) {
         batch.events.insert(batch.events.end(), own_events.begin(), own_events.end());
@@ -327,6 +355,7 @@ RecordResult record_run(const RecordOptions& opt) {
         early_errors.insert(early_errors.end(), batch.errors.begin(), batch.errors.end());
         early_events.insert(early_events.end(), batch.events.begin(), batch.events.end());
       }
+      if (observer) observer->on_progress(progress());
       const auto now = Clock::now();
       if (opt.duration_s && std::chrono::duration<double>(now - wall_start).count() >= *opt.duration_s + 1.0) {
         done = true;  // a silent live source: stop on the wall clock, one second of grace
@@ -351,6 +380,7 @@ RecordResult record_run(const RecordOptions& opt) {
       }
     }
     source->stop();
+    if (observer) observer->on_finished("aborted", progress());
     throw;
   }
   if (writer && !own_events.empty() && !(writer_thread && writer_thread->failed())) {
@@ -380,6 +410,7 @@ RecordResult record_run(const RecordOptions& opt) {
       outcome = "the run stays 'running' until the next recorder marks it aborted";
     }
     if (log_file.is_open()) log_file.flush();
+    if (observer) observer->on_finished("failed", progress());
     throw std::runtime_error(fmt::format(
         "recording into {} stopped: {}. Run {} keeps the {} samples committed before the failure ({} of {} read); {}",
         opt.db, why, result.run_id, kept, kept, result.samples, outcome));
@@ -389,6 +420,7 @@ RecordResult record_run(const RecordOptions& opt) {
   if (writer) writer->finish(status == "complete" ? db::RunStatus::complete : db::RunStatus::aborted);
   if (log_file.is_open()) log_file.flush();
   result.status = writer ? status : "empty";
+  if (observer) observer->on_finished(result.status, progress());
   result.stream_s = first_tick ? static_cast<double>(last_tick - *first_tick) * resolution_s : 0.0;
   result.wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return result;

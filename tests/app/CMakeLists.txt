@@ -11,13 +11,13 @@ if(LONG_TEST_SOURCES)
   add_dependencies(test_app_long rigtwin)
 endif()
 if(TEST_SOURCES)
-  rigtwin_add_test(test_app SOURCES ${TEST_SOURCES} DEPS rigtwin::model rigtwin::db rigtwin::daq
+  rigtwin_add_test(test_app SOURCES ${TEST_SOURCES} DEPS rigtwin::model rigtwin::db rigtwin::daq rigtwin::twin
     nlohmann_json::nlohmann_json LABELS "cli;app" TIMEOUT 900)
   target_compile_definitions(test_app PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>"
     RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # In unity batches of 6 like every test executable (rigtwin_add_test): the CLI tests share gtest,
   # nlohmann/json and their fixtures, whose instantiations were most of each file's compile time.
-  target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(test_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/support)
   add_dependencies(test_app rigtwin)
 endif()
 # The static half of the security promises (scripts/check-safety.sh): no shell or exec, no

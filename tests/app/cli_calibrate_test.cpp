@@ -11,6 +11,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "rigtwin/db/calibrations.hpp"
+#include "rigtwin/twin/calibrated_surrogate.hpp"
 #include "twin_fixture.hpp"
 
 namespace rigtwin::test {
@@ -97,6 +99,37 @@ TEST(CliCalibrate, OneParameterOnASmallBedIsStoredActiveAndUsedByTwinRun) {
   const auto show = run_cli({"calibrate", "show", "1", "--db", file});
   EXPECT_EQ(show.exit_code, 0) << show.err;
   EXPECT_NE(show.out.find("friction"), std::string::npos) << show.out;
+
+  // The live twin's model from this stored calibration (issue 17, twin/calibrated_surrogate.hpp):
+  // refitted from the record it gives calibrate's own fit back at the experiment; the same record
+  // without the keys stored since (each experiment's condition, the seed, each run's u_random),
+  // as every calibration made before, yields the same surrogate: the condition comes back from
+  // the sensor run and u_random from the stored predictions.
+  {
+    db::Connection c(file, db::OpenMode::read_only);
+    const db::CalibrationRecord rec = db::get_calibration(c, 1);
+    const twin::CalibrationDesign design = twin::calibration_design(c, rec);
+    ASSERT_EQ(design.targets.size(), 1U);
+    ASSERT_EQ(design.thetas.size(), 5U);
+    const twin::CalibratedSurrogate sur(design);
+    const auto at = sur.at_targets();
+    EXPECT_NEAR(at[0].value, rec.experiments[0].calibrated, 1e-3 + at[0].u_parameters);
+    EXPECT_FALSE(at[0].extrapolated) << at[0].note;
+    nlohmann::json legacy = nlohmann::json::parse(rec.summary_json);
+    for (const char* key : {"targets", "design_seed", "condition_names"}) legacy.erase(key);
+    for (auto& d : legacy["design"]) {
+      for (auto& p : d["predictions"]) p.erase("u_random");
+    }
+    db::CalibrationRecord old = rec;
+    old.summary_json = legacy.dump();
+    const twin::CalibrationDesign od = twin::calibration_design(c, old);
+    EXPECT_NEAR(od.targets[0].condition[0], design.targets[0].condition[0], 1e-12);
+    EXPECT_NEAR(od.targets[0].condition[1], design.targets[0].condition[1], 1e-12);
+    for (std::size_t i = 0; i < od.predictions.size(); ++i) {
+      EXPECT_NEAR(od.predictions[i][0].u_random, design.predictions[i][0].u_random, 1e-15) << i;
+    }
+    EXPECT_NEAR(twin::CalibratedSurrogate(od).at_targets()[0].value, at[0].value, 1e-12);
+  }
 
   // The report: prior against posterior of both calibrations.
   const std::string page = (dir.path / "r.html").string();

@@ -1,16 +1,19 @@
 // Crash safety (issue 7): `rigtwin daq record` and `rigtwin experiment add` killed with SIGKILL
-// at random moments. After every kill the file opens, passes PRAGMA integrity_check, holds every
+// at random moments, the recorder also with five live-monitor clients connected (issue 17). After every kill the file opens, passes PRAGMA integrity_check, holds every
 // sample up to the last committed batch (an exact prefix of the source log: no hole, no
 // duplicate, bit-identical values), and the next recorder marks the killed run aborted.
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <algorithm>
+#include <fstream>
+#include <memory>
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
+#include "http_client.hpp"
 #include "record_test_util.hpp"
 
 namespace rigtwin::test {
@@ -19,15 +22,48 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
+/// Five live-monitor clients on a recorder's event stream (issue 17: "killing the recorder with
+/// SIGKILL while clients are connected loses nothing committed"), connected once it prints its URL.
+struct MonitorClients {
+  std::vector<std::unique_ptr<Client>> clients;
+  MonitorClients(const std::filesystem::path& err_file, int n) {
+    const auto deadline = Clock::now() + 10s;
+    std::uint16_t port = 0;
+    while (port == 0 && Clock::now() < deadline) {
+      std::ifstream f(err_file);
+      const std::string err{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+      const std::size_t at = err.find("live monitor at ");
+      if (at != std::string::npos && err.find('\n', at) != std::string::npos) port = port_of_url(err.substr(at + 16));
+      if (port == 0) std::this_thread::sleep_for(5ms);
+    }
+    EXPECT_GT(port, 0) << "no monitor URL";
+    for (int i = 0; i < n && port > 0; ++i) {
+      clients.push_back(std::make_unique<Client>(port, 200ms));
+      clients.back()->send("GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n");
+    }
+  }
+};
+
+/// `kills` SIGKILLs of `daq record` at random moments, with `clients` live-monitor clients
+/// connected to it (0: no --serve).
+void kill_recorder_at_random_moments(int kills_wanted, int clients) {
   TempDir dir;
   const auto log = generate_log(dir.path / "run.csv", 10.0);  // 50 000 rows x 9 channels
   const auto dbfile = dir.path / "rig.db";
-  const std::vector<std::string> args = {"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max",
-                                         "--db", dbfile.string(), "--quiet"};
+  std::vector<std::string> args = {"daq", "record", "--source", "replay:" + log.file.string() + "?speed=max",
+                                   "--db", dbfile.string(), "--quiet"};
+  if (clients > 0) args.insert(args.end(), {"--serve", "127.0.0.1:0"});
+  const auto err_file = dir.path / "err.txt";
+  // Starts the recorder, with its clients when it serves; they stay connected until the kill.
+  auto spawn = [&](std::unique_ptr<MonitorClients>& watchers) {
+    const pid_t pid = spawn_rigtwin(args, {}, "/dev/null", err_file.string());
+    if (clients > 0) watchers = std::make_unique<MonitorClients>(err_file, clients);
+    return pid;
+  };
+  std::unique_ptr<MonitorClients> watchers;
   // One undisturbed run first: how long a whole replay takes on this machine bounds the kill times.
   const auto t0 = Clock::now();
-  ASSERT_EQ(wait_exit(spawn_rigtwin(args)), 0);
+  ASSERT_EQ(wait_exit(spawn(watchers)), 0);
   double full_s = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_EQ(expect_prefix_of(dbfile, 1, log), log.rows());
 
@@ -35,9 +71,9 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   std::uniform_real_distribution<double> at(0.0, 0.95 * full_s);
   int kills = 0, finished_first = 0, left_running = 0;
   std::size_t samples_checked = log.rows();
-  while (kills < 20) {
+  while (kills < kills_wanted) {
     ASSERT_LT(finished_first, 20) << "the recorder keeps finishing before the kill (whole run " << full_s << " s)";
-    const pid_t child = spawn_rigtwin(args);
+    const pid_t child = spawn(watchers);
     const double pause_s = at(rng);
     std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
     // The kill can lose the race: the recorder may end between the last look and the signal (a
@@ -73,7 +109,7 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   for (const auto& r : runs_of(dbfile)) {
     if (r.status == db::RunStatus::running) running.push_back(r.run_id);
   }
-  EXPECT_GE(left_running, 10) << "most kills should land while samples are being written";
+  EXPECT_GE(left_running, kills_wanted / 2) << "most kills should land while samples are being written";
   const auto final_run = run_cli({"daq", "record", "--source", "replay:" + log.file.string(), "--db", dbfile.string(),
                                   "--json", "--quiet"});
   ASSERT_EQ(final_run.exit_code, 0) << final_run.err;
@@ -88,12 +124,18 @@ TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) {
   EXPECT_EQ(runs.back().status, db::RunStatus::complete);
   samples_checked += expect_prefix_of(dbfile, runs.back().run_id, log);
   EXPECT_EQ(integrity_of(dbfile), "ok");
-  RecordProperty("kills", kills);
-  RecordProperty("samples_checked", static_cast<int>(samples_checked));
-  RecordProperty("finished_before_the_kill", finished_first);
-  std::printf("[ figures  ] daq record: %d SIGKILLs (%d runs left running, %d finished before the kill), %zu samples "
-              "x 9 compared bit for bit, whole replay %.2f s\n", kills, left_running, finished_first, samples_checked,
+  ::testing::Test::RecordProperty("kills", kills);
+  ::testing::Test::RecordProperty("samples_checked", static_cast<int>(samples_checked));
+  ::testing::Test::RecordProperty("finished_before_the_kill", finished_first);
+  std::printf("[ figures  ] daq record (%d monitor clients): %d SIGKILLs (%d runs left running, %d finished before the kill), %zu samples "
+              "x 9 compared bit for bit, whole replay %.2f s\n", clients, kills, left_running, finished_first, samples_checked,
               full_s);
+}
+
+TEST(CrashSafety, DaqRecordKilledAtTwentyRandomMomentsLosesNothingCommitted) { kill_recorder_at_random_moments(20, 0); }
+
+TEST(CrashSafety, DaqRecordServingFiveClientsKilledAtRandomMomentsLosesNothingCommitted) {
+  kill_recorder_at_random_moments(10, 5);
 }
 
 TEST(CrashSafety, ExperimentAddKilledAtTwentyRandomMomentsLeavesOnlyWholeExperiments) {

@@ -211,3 +211,53 @@ TEST(SensorRuns, RejectsBadRunInfo) {
   EXPECT_THROW(w.append(1, three), std::logic_error);
   EXPECT_THROW((void)load_sensor_run(db, 999), rigtwin::InputError);
 }
+
+// What `rigtwin monitor` reads while another connection records (issue 17): only the rows
+// committed since its last look, in arrival order, and the run's counters without a scan.
+TEST(SensorRuns, AFollowerReadsOnlyWhatIsNewAndTheCountersAsTheyGrow) {
+  DbTempDir dir;
+  Connection writer_db = open_database(dir.file());
+  Connection reader = open_database(dir.file(), OpenMode::read_only);
+  EXPECT_FALSE(newest_sensor_run(reader).has_value());
+  SensorRunWriter w(writer_db, three_channels(), /*batch_rows=*/10, /*max_batch_age_s=*/10.0);
+  EXPECT_EQ(newest_sensor_run(reader), w.run_id());
+  SensorRunProgress p = sensor_run_progress(reader, w.run_id());
+  EXPECT_EQ(p.last_seq, -1);
+  EXPECT_EQ(p.status, RunStatus::running);
+  EXPECT_EQ(p.info.channels, three_channels().channels);
+  std::int64_t seen = -1;
+  std::vector<std::int64_t> ticks;
+  for (std::int64_t i = 0; i < 25; ++i) {
+    const double v[3] = {static_cast<double>(i), 2.0 * static_cast<double>(i), -1.0};
+    w.append(1000 - i, v);  // descending ticks: the follower keeps arrival order
+    if (i % 10 == 9) {      // a batch of 10 has committed
+      const SensorSampleChunk c = load_sensor_samples_after(reader, w.run_id(), 3, seen, 1000);
+      ASSERT_EQ(c.ticks.size(), 10U) << i;
+      EXPECT_EQ(c.values_m.size(), 30U);
+      EXPECT_EQ(c.values_m[0], static_cast<double>(i - 9));
+      EXPECT_EQ(c.values_m[1], 2.0 * static_cast<double>(i - 9));
+      seen = c.last_seq;
+      ticks.insert(ticks.end(), c.ticks.begin(), c.ticks.end());
+    }
+  }
+  EXPECT_EQ(seen, 19);
+  EXPECT_TRUE(load_sensor_samples_after(reader, w.run_id(), 3, seen, 1000).ticks.empty());  // 5 pending, not committed
+  w.quarantine(3, "garbage", "not a number");
+  w.event(1000, "gap", "12 ms without samples");
+  w.event(1001, "reconnect", "back");
+  w.finish(RunStatus::complete);
+  const SensorSampleChunk rest = load_sensor_samples_after(reader, w.run_id(), 3, seen, 2);  // at most 2 rows
+  EXPECT_EQ(rest.ticks.size(), 2U);
+  EXPECT_EQ(rest.last_seq, 21);
+  p = sensor_run_progress(reader, w.run_id());
+  EXPECT_EQ(p.status, RunStatus::complete);
+  EXPECT_EQ(p.last_seq, 24);
+  EXPECT_EQ(p.quarantined, 1U);
+  EXPECT_EQ(p.events, 2U);
+  EXPECT_EQ(p.gaps, 1U);
+  EXPECT_EQ(p.reconnects, 1U);
+  EXPECT_EQ(ticks.front(), 1000);
+  EXPECT_EQ(ticks.back(), 981);
+  EXPECT_THROW((void)sensor_run_progress(reader, 99), rigtwin::InputError);
+  EXPECT_THROW((void)load_sensor_samples_after(reader, w.run_id(), 2, -1, 10), Error);  // wrong width: corrupt
+}

@@ -4,6 +4,7 @@
 // status codes: 400 malformed, 401 no token, 404 unknown, 405 not GET/HEAD, 413 a body, 431
 // huge headers, 503 too many clients), a client that never reads, and fuzzed request lines.
 #include "rigtwin/monitor/http_server.hpp"
+#include "http_client.hpp"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -21,96 +22,13 @@
 namespace rigtwin::monitor {
 namespace {
 
+using test::Client;
+using test::body_of;
+using test::get;
+using test::round_trip;
+using test::status_line;
+
 using namespace std::chrono_literals;
-
-/// A connected loopback client socket, closed on destruction; reads time out after `timeout`.
-class Client {
- public:
-  explicit Client(std::uint16_t port, std::chrono::milliseconds timeout = 3000ms, int rcvbuf = 0) {
-    mFd = ::socket(AF_INET, SOCK_STREAM, 0);
-    if (rcvbuf > 0) ::setsockopt(mFd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
-    timeval tv{};
-    tv.tv_sec = static_cast<long>(timeout.count() / 1000);
-    tv.tv_usec = static_cast<long>((timeout.count() % 1000) * 1000);
-    ::setsockopt(mFd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(port);
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    mConnected = ::connect(mFd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  }
-  ~Client() { ::close(mFd); }
-  Client(const Client&) = delete;
-  Client& operator=(const Client&) = delete;
-  [[nodiscard]] bool connected() const { return mConnected; }
-  bool send(const std::string& bytes) {
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::send(mFd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
-      if (n <= 0) return false;
-      done += static_cast<std::size_t>(n);
-    }
-    return true;
-  }
-  /// Everything until the peer closes or the read times out.
-  std::string read_all() {
-    std::string out;
-    char buf[65536];
-    for (;;) {
-      const ssize_t n = ::recv(mFd, buf, sizeof buf, 0);
-      if (n <= 0) break;
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-  /// Reads until `needle` has appeared `count` times (or timeout / close); returns what was read.
-  std::string read_until(const std::string& needle, int count) {
-    std::string out;
-    char buf[65536];
-    while (occurrences(out, needle) < count) {
-      const ssize_t n = ::recv(mFd, buf, sizeof buf, 0);
-      if (n <= 0) break;
-      out.append(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-  /// True once the peer has closed (recv returns 0) within the read timeout.
-  bool closed_by_peer() {
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = ::recv(mFd, buf, sizeof buf, 0);
-      if (n == 0) return true;
-      if (n < 0) return errno == ECONNRESET;
-    }
-  }
-  static int occurrences(const std::string& s, const std::string& needle) {
-    int n = 0;
-    for (std::size_t p = s.find(needle); p != std::string::npos; p = s.find(needle, p + needle.size())) ++n;
-    return n;
-  }
-
- private:
-  int mFd = -1;
-  bool mConnected = false;
-};
-
-std::string round_trip(std::uint16_t port, const std::string& request) {
-  Client c(port);
-  EXPECT_TRUE(c.connected());
-  c.send(request);
-  return c.read_all();
-}
-
-std::string get(std::uint16_t port, const std::string& target, const std::string& extra = "") {
-  return round_trip(port, "GET " + target + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n" + extra + "\r\n");
-}
-
-std::string status_line(const std::string& response) { return response.substr(0, response.find("\r\n")); }
-
-std::string body_of(const std::string& response) {
-  const std::size_t p = response.find("\r\n\r\n");
-  return p == std::string::npos ? std::string() : response.substr(p + 4);
-}
 
 /// A server with a counter in its status, fast ticks and short timeouts for the tests.
 struct Fixture {
@@ -314,6 +232,35 @@ TEST(MonitorServer, StopClosesEveryConnectionAndIsIdempotent) {
   f->server.stop();
   EXPECT_TRUE(c.closed_by_peer());
   f.reset();
+}
+
+}  // namespace
+}  // namespace rigtwin::monitor
+
+namespace rigtwin::monitor {
+namespace {
+
+TEST(MonitorServeAddress, ParsesPortAddressAndBracketedIpv6) {
+  EXPECT_EQ(parse_serve_address("8080").address, "127.0.0.1");
+  EXPECT_EQ(parse_serve_address("8080").port, 8080);
+  EXPECT_EQ(parse_serve_address("0").port, 0);
+  EXPECT_EQ(parse_serve_address("0.0.0.0:80").address, "0.0.0.0");
+  EXPECT_EQ(parse_serve_address("[::1]:9000").address, "::1");
+  EXPECT_EQ(parse_serve_address("[::1]:9000").port, 9000);
+  for (const char* bad : {"", "x", "65536", "-1", "127.0.0.1:", "localhost:80", "::1:80", "[::1]80", "[::1]", "1.2.3:80",
+                          "127.0.0.1:8o80", "127.0.0.1:123456"}) {
+    EXPECT_THROW((void)parse_serve_address(bad), ServeError) << bad;
+  }
+}
+
+TEST(MonitorServeAddress, TokensAreLongAndUrlSafe) {
+  EXPECT_NO_THROW(check_token(random_token()));
+  EXPECT_NO_THROW(check_token("lab-PC_7.rig~token"));
+  EXPECT_THROW(check_token("short"), ServeError);
+  EXPECT_THROW(check_token("has space in the token"), ServeError);
+  EXPECT_THROW(check_token("percent%20encoded-token"), ServeError);
+  EXPECT_THROW(check_token(std::string(257, 'a')), ServeError);
+  EXPECT_NE(random_token(), random_token());
 }
 
 }  // namespace

@@ -141,6 +141,34 @@ struct SensorRunSummary {
 [[nodiscard]] SensorRunData load_sensor_run(Connection& db, std::int64_t run_id);
 /// All runs, by id ascending.
 [[nodiscard]] std::vector<SensorRunSummary> list_sensor_runs(Connection& db);
+/// The rows of a run stored after `after_seq` (arrival order), at most `max_rows`: what a reader
+/// following another process's recording (WAL: it sees each committed batch) has not seen yet.
+struct SensorSampleChunk {
+  std::vector<std::int64_t> ticks;  ///< arrival order (not sorted)
+  std::vector<double> values_m;     ///< row-major, ticks.size() x channels
+  std::int64_t last_seq = -1;       ///< pass as after_seq next time; unchanged when nothing is new
+};
+/// Where a run stands, cheaply (index lookups only, no scan of its samples): for a reader that
+/// follows it while another process records.
+struct SensorRunProgress {
+  std::int64_t run_id = 0;
+  SensorRunInfo info;
+  RunStatus status = RunStatus::running;
+  std::int64_t last_seq = -1;        ///< of the newest committed sample; -1 when none
+  std::uint64_t quarantined = 0;
+  std::uint64_t events = 0;
+  std::uint64_t gaps = 0;            ///< gap and dropout events
+  std::uint64_t reconnects = 0;
+  std::uint64_t backpressure_events = 0;
+};
+/// Throws rigtwin::InputError("--run", "sensor run 42 not found") for an unknown id.
+[[nodiscard]] SensorRunProgress sensor_run_progress(Connection& db, std::int64_t run_id);
+/// The newest run's id (the largest), or nullopt in a file with none.
+[[nodiscard]] std::optional<std::int64_t> newest_sensor_run(Connection& db);
+/// `channels` is the run's channel count (checked against each row). Throws db::Error for a row
+/// of the wrong size (a corrupt file).
+[[nodiscard]] SensorSampleChunk load_sensor_samples_after(Connection& db, std::int64_t run_id, std::size_t channels,
+                                                          std::int64_t after_seq, std::size_t max_rows);
 [[nodiscard]] std::vector<SensorRunEvent> load_sensor_run_events(Connection& db, std::int64_t run_id);
 [[nodiscard]] std::vector<QuarantinedLine> load_quarantined_lines(Connection& db, std::int64_t run_id);
 /// Marks every run still 'running' whose recorder is gone (killed, crashed, powered off) as

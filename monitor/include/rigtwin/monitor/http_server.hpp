@@ -63,6 +63,19 @@ class ServeError : public std::runtime_error {
 /// A random 128-bit token in hex (std::random_device), for `--token` when none is given.
 [[nodiscard]] std::string random_token();
 
+/// Where `--serve [ADDR:]PORT` says to listen.
+struct ServeAddress {
+  std::string address = "127.0.0.1";
+  std::uint16_t port = 0;
+};
+/// "8080", "127.0.0.1:8080", "0.0.0.0:8080", "[::1]:8080" (port 0: any free one). Throws
+/// ServeError saying what was expected for anything else (a port out of 0..65535, a host name, an
+/// IPv6 address without its brackets).
+[[nodiscard]] ServeAddress parse_serve_address(const std::string& text);
+/// A token given on the command line: 16 to 256 characters of [A-Za-z0-9._~-] (it travels in a
+/// URL unescaped). Throws ServeError saying so.
+void check_token(const std::string& token);
+
 class Server {
  public:
   /// Binds and starts serving on a thread of its own. Throws ServeError: an address that is not

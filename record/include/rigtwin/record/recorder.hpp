@@ -5,8 +5,44 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include "rigtwin/daq/channel.hpp"
+#include "rigtwin/daq/sample.hpp"
 
 namespace rigtwin::record {
+
+/// Where a recording stands, for whoever watches it (the live monitor, issue 17).
+struct RecordProgress {
+  std::int64_t run_id = 0;
+  std::uint64_t samples_read = 0;      ///< ticks read from the source (and queued)
+  std::uint64_t samples_stored = 0;    ///< ticks committed to the database
+  std::uint64_t bad_lines = 0;
+  std::uint64_t events = 0;
+  std::uint64_t gaps = 0;              ///< gap and dropout events
+  std::uint64_t reconnects = 0;
+  std::uint64_t backpressure_events = 0;
+  double read_paused_s = 0.0;
+  std::size_t queue_bytes = 0;
+};
+
+/// Watches a recording from the reading thread. Every call must be quick and must not throw
+/// (a throw ends the recording as aborted, like any failure of the loop): the monitor copies the
+/// rows into its own buffer under a mutex and returns. The samples reach on_samples before they
+/// are queued for the database, so what is shown is never behind what is stored.
+class RecordObserver {
+ public:
+  virtual ~RecordObserver() = default;
+  /// The run exists (its id, its channels in column order).
+  virtual void on_run_started(std::int64_t run_id, const std::vector<daq::Channel>& channels,
+                              double tick_resolution_s) = 0;
+  /// The rows of a batch that will be recorded (already cut at --duration-s).
+  virtual void on_samples(const daq::SampleBlock& block, std::size_t rows) = 0;
+  /// After every read of the source (at least ten times a second).
+  virtual void on_progress(const RecordProgress& progress) = 0;
+  /// The loop has ended and the run is closed: complete | aborted | failed | empty.
+  virtual void on_finished(const std::string& status, const RecordProgress& progress) = 0;
+};
 
 struct RecordOptions {
   std::string source;
@@ -17,6 +53,7 @@ struct RecordOptions {
   bool quiet = false;                ///< no progress lines
   std::size_t queue_bytes = std::size_t{64} << 20;  ///< read-ahead between source and database
   int busy_timeout_ms = 5000;        ///< wait this long for another process's write lock at start
+  RecordObserver* observer = nullptr;  ///< watches the recording (not owned), if set
 };
 
 struct RecordResult {
@@ -26,6 +63,8 @@ struct RecordResult {
   std::uint64_t values = 0;           ///< channel values stored
   std::uint64_t bad_lines = 0;
   std::uint64_t events = 0;
+  std::uint64_t gaps = 0;             ///< gap and dropout events among them
+  std::uint64_t reconnects = 0;
   double stream_s = 0.0;              ///< last tick - first tick (s)
   double wall_s = 0.0;
   int stale_runs_aborted = 0;

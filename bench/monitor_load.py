@@ -10,12 +10,13 @@
    the same machine, the same clock). The page adds its drawing on top (measured by the browser
    test, tests/app/browser).
 
-  monitor_load.py [--rigtwin build/rigtwin] [--repeats 5] [--rows 400000] [--clients 5]
+  monitor_load.py [--rigtwin build/rigtwin] [--repeats 5] [--rows 2000000] [--clients 5]
                   [--latency-s 20] > docs/monitor_load.json
 
 Throughput is ticks per second of wall time (`--json`'s samples / wall_time_s), each repeat a fresh
-database; with and without clients alternate, so a drift of the machine's speed hits both. The
-ratio's u is propagated from the two means' standard errors. Pure standard library.
+database; with and without clients alternate, so a drift of the machine's speed hits both. Two
+ratios: of the means (u propagated from their standard errors) and the mean of each back-to-back
+pair's ratio (its standard error; the drift between repeats cancels). Pure standard library.
 """
 import argparse
 import json
@@ -140,10 +141,13 @@ def throughput(rigtwin, workdir, rows, repeats, clients):
     m1, se1 = mean_se([r["rate_ticks_s"] for r in served])
     ratio = m1 / m0
     ratio_u = ratio * math.sqrt((se0 / m0) ** 2 + (se1 / m1) ** 2)
+    # Each pair ran back to back: their ratio cancels the machine's drift between repeats.
+    paired, paired_se = mean_se([b["rate_ticks_s"] / a["rate_ticks_s"] for a, b in zip(alone, served)])
     return {"rows": rows, "channels": 9, "repeats": repeats, "clients": clients,
             "without_clients_ticks_s": {"mean": m0, "se": se0},
             "with_clients_ticks_s": {"mean": m1, "se": se1},
-            "ratio": ratio, "ratio_u": ratio_u, "runs_without": alone, "runs_with": served}
+            "ratio": ratio, "ratio_u": ratio_u, "ratio_paired": paired, "ratio_paired_se": paired_se,
+            "runs_without": alone, "runs_with": served}
 
 
 def latency(rigtwin, workdir, seconds, clients):
@@ -168,7 +172,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--rigtwin", default="build/rigtwin")
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--rows", type=int, default=400000)
+    ap.add_argument("--rows", type=int, default=2000000)
     ap.add_argument("--clients", type=int, default=5)
     ap.add_argument("--latency-s", type=float, default=20.0)
     a = ap.parse_args()

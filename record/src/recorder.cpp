@@ -260,12 +260,12 @@ RecordResult record_run(const RecordOptions& opt) {
   bool done = false;
   std::string status = "complete";
   record::RecordObserver* const observer = opt.observer;
+  std::size_t run_width = 1;  // channels of the run, once it exists
   auto progress = [&] {
     RecordProgress p;
     p.run_id = result.run_id;
     p.samples_read = result.samples;
-    const std::size_t width = source->channels().empty() ? 1 : source->channels().size();
-    p.samples_stored = writer_thread ? writer_thread->committed_values() / width : 0;
+    p.samples_stored = writer_thread ? writer_thread->committed_values() / run_width : 0;
     p.bad_lines = result.bad_lines;
     p.events = result.events;
     p.gaps = result.gaps;
@@ -284,6 +284,7 @@ RecordResult record_run(const RecordOptions& opt) {
     info.tick_resolution_s = resolution;
     info.metadata_json = metadata_json(source->metadata());
     writer = std::make_unique<db::SensorRunWriter>(*conn, info);
+    run_width = std::max<std::size_t>(1, channels.size());
     result.run_id = writer->run_id();
     spdlog::info("recording {} into {} as run {} ({} channels)", opt.source, opt.db, result.run_id, channels.size());
     if (!opt.log_out.empty()) {

@@ -217,16 +217,23 @@ TEST(LiveStatus, AWriterAndTwoReadersAtOnce) {
     }
   };
   std::thread r1(reader), r2(reader);
+  // The writer waits for the readers now and then, so the three really interleave.
+  const auto readers_advance = [&] {
+    const int seen = reads.load();
+    while (reads.load() <= seen) std::this_thread::yield();
+  };
+  readers_advance();
   for (int k = 0; k < 200; ++k) {
     s.add_samples(make_block(kTwo, {{1e-3, 30, 0, 0}, {1e-3, 30, 0, 0}}, 0.01 * k, 0.01, 2000.0, 1e-6, 7));
     RecorderHealth h;
     h.samples_read = static_cast<std::uint64_t>(20 * (k + 1));
     s.set_health(h);
+    if (k % 20 == 19) readers_advance();
   }
   done.store(true);
   r1.join();
   r2.join();
-  EXPECT_GT(reads.load(), 0);
+  EXPECT_GT(reads.load(), 10);
   const nlohmann::json j = s.compute();
   EXPECT_EQ(j["samples_read"], 4000);
   EXPECT_NEAR(j["stream_time_s"].get<double>(), 1.9995, 1e-6);

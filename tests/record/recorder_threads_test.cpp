@@ -6,10 +6,12 @@
 #include <signal.h>
 #include <sys/resource.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <thread>
 
+#include "rigtwin/monitor/live_status.hpp"
 #include "rigtwin/record/recorder.hpp"
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/db/sensor_runs.hpp"
@@ -43,6 +45,68 @@ TEST(RecordThreads, APacedSourceIsRecordedWhole) {
   EXPECT_EQ(r.samples, 1000u);
   EXPECT_EQ(stored(o.db), 1000u);
   EXPECT_EQ(r.backpressure_events, 0u);
+}
+
+/// What `daq record --serve` hangs on the recorder (app/src/live_monitor.cpp), with the checks.
+struct Watcher final : record::RecordObserver {
+  monitor::LiveStatus status;
+  std::int64_t run_id = 0;
+  std::atomic<std::uint64_t> rows{0};
+  std::uint64_t last_stored = 0;
+  bool stored_ahead_of_read = false, stored_went_back = false;
+  std::string finished;
+  record::RecordProgress final_progress;
+  void on_run_started(std::int64_t id, const std::vector<daq::Channel>& channels, double resolution_s) override {
+    run_id = id;
+    status.start_run(id, channels, resolution_s);
+  }
+  void on_samples(const daq::SampleBlock& block, std::size_t n) override {
+    rows += n;
+    status.add_samples(block, n);
+  }
+  void on_progress(const record::RecordProgress& p) override {
+    stored_ahead_of_read = stored_ahead_of_read || p.samples_stored > p.samples_read;
+    stored_went_back = stored_went_back || p.samples_stored < last_stored;
+    last_stored = p.samples_stored;
+  }
+  void on_finished(const std::string& s, const record::RecordProgress& p) override {
+    finished = s;
+    final_progress = p;
+  }
+};
+
+// The live monitor's side of a recording (issue 17): the observer sees every recorded row on the
+// reading thread while another thread (the server's) reads the status — under TSan here — and
+// the committed count it is told never runs ahead of what was read, nor goes back.
+TEST(RecordThreads, AnObserverSeesEveryRowWhileAnotherThreadReadsTheStatus) {
+  TempDir dir;
+  auto o = options(dir, "virtual:?table=top&fx=30&rate_hz=2000&duration_s=1&speed=1");
+  Watcher w;
+  o.observer = &w;
+  std::atomic<bool> done{false};
+  std::atomic<int> reads{0};
+  std::thread server([&] {
+    while (!done.load()) {
+      (void)w.status.json();
+      ++reads;
+      std::this_thread::sleep_for(5ms);
+    }
+  });
+  const auto r = record::record_run(o);
+  done.store(true);
+  server.join();
+  EXPECT_EQ(r.status, "complete");
+  EXPECT_EQ(w.rows.load(), r.samples);
+  EXPECT_EQ(w.run_id, r.run_id);
+  EXPECT_EQ(w.finished, "complete");
+  EXPECT_EQ(w.final_progress.samples_stored, 2000U);
+  EXPECT_EQ(w.final_progress.samples_read, 2000U);
+  EXPECT_FALSE(w.stored_ahead_of_read);
+  EXPECT_FALSE(w.stored_went_back);
+  EXPECT_GT(reads.load(), 10);
+  const nlohmann::json j = w.status.compute();
+  ASSERT_EQ(j["channels"].size(), 3U);
+  EXPECT_TRUE(j["channels"][0]["ok"].get<bool>()) << j["channels"][0].dump();
 }
 
 TEST(RecordThreads, AFloodThroughASmallQueueIsHeldBackAndKeptWhole) {

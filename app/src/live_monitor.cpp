@@ -17,6 +17,7 @@
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/twin/calibrated_surrogate.hpp"
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/kinematics.hpp"
 #include "rigtwin/monitor/page.hpp"
 
 namespace rigtwin::app {
@@ -32,17 +33,22 @@ void add_serve_options(CLI::App* cmd, ServeFlags& f) {
 
 namespace {
 
-/// The live prediction: the largest fitted amplitude's channel gives the condition (A_mm, f_hz),
-/// as `rigtwin calibrate` took each experiment's condition from its largest moving axis.
+/// The live prediction: the largest fitted amplitude among the channels of the experiment's
+/// table (the one its container sits on) gives the condition (A_mm, f_hz), as `rigtwin
+/// calibrate` took each experiment's condition from that table's largest moving axis
+/// (twin::measured_vibration).
 nlohmann::json live_prediction(const twin::CalibratedSurrogate& surrogate, const db::CalibrationRecord& cal,
-                               const std::vector<double>& durations_s, const nlohmann::json& channels) {
+                               const std::vector<double>& durations_s, const std::string& table,
+                               const nlohmann::json& channels) {
   const nlohmann::json* best = nullptr;
   for (const auto& c : channels) {
-    if (!c.value("ok", false)) continue;
+    if (!c.value("ok", false) || c.value("name", "").rfind(table + ".", 0) != 0) continue;
     if (best == nullptr || c["amplitude_mm"].get<double>() > (*best)["amplitude_mm"].get<double>()) best = &c;
   }
   if (best == nullptr) {
-    return {{"available", false}, {"calibration_id", cal.id}, {"note", "waiting for a fitted vibration"}};
+    return {{"available", false},
+            {"calibration_id", cal.id},
+            {"note", fmt::format("waiting for a fitted vibration of the {} table (the experiment's)", table)}};
   }
   const double a_mm = (*best)["amplitude_mm"], f_hz = (*best)["frequency_hz"];
   const twin::CalibratedPrediction p = surrogate.predict({a_mm, f_hz});
@@ -101,8 +107,9 @@ void attach_live_twin(monitor::LiveStatus& status, const std::string& db_file, s
     auto surrogate = std::make_shared<const twin::CalibratedSurrogate>(design);
     spdlog::info("live twin: calibration {} of experiment {}'s powder ({} runs)", cal->id, *experiment_id,
                  design.thetas.size() * design.targets.size());
-    status.set_twin_function([surrogate, rec = *cal, durations = design.durations_s](const nlohmann::json& channels) {
-      return live_prediction(*surrogate, rec, durations, channels);
+    status.set_twin_function([surrogate, rec = *cal, durations = design.durations_s,
+                              table = std::string(model::to_string(e.table))](const nlohmann::json& channels) {
+      return live_prediction(*surrogate, rec, durations, table, channels);
     });
   } catch (const std::exception& ex) {
     note(std::string("no live twin: ") + ex.what());

@@ -19,6 +19,7 @@
 #include <optional>
 #include <thread>
 
+#include "http_client.hpp"
 #include "loop_fs.hpp"
 #include "record_test_util.hpp"
 #include "rigtwin/db/schema.hpp"
@@ -327,27 +328,20 @@ TEST(Faults, SerialDeviceUnpluggedMidRunKeepsEverySampleAndSaysSo) {
 }
 
 TEST(Faults, TcpPeerResetMidRunKeepsEverySampleAndSaysSo) {
-  const int listener = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);  // not inherited by the recorder
-  ASSERT_GE(listener, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
-  ASSERT_EQ(::listen(listener, 1), 0);
-  socklen_t len = sizeof addr;
-  ::getsockname(listener, reinterpret_cast<sockaddr*>(&addr), &len);
-  const int port = ntohs(addr.sin_port);
+  LoopbackListener listener;  // close-on-exec: not inherited by the recorder
+  ASSERT_GT(listener.port(), 0);
+  const int port = listener.port();
   TempDir dir;
   const auto dbfile = dir.path / "rig.db";
   const auto err = dir.path / "err.txt";
   const pid_t rec = spawn_rigtwin({"daq", "record", "--source",
                                    fmt::format("tcp:127.0.0.1:{}?backoff_ms=50&backoff_max_ms=200", port), "--db",
                                    dbfile.string()}, {}, "/dev/null", err.string());
-  pollfd pfd{listener, POLLIN, 0};
+  pollfd pfd{listener.fd(), POLLIN, 0};
   ASSERT_EQ(::poll(&pfd, 1, 5000), 1) << "the recorder never connected";
-  const int peer = ::accept(listener, nullptr, nullptr);
+  const int peer = ::accept(listener.fd(), nullptr, nullptr);
   ASSERT_GE(peer, 0);
-  ::close(listener);  // no second chance: reconnects are refused from now on
+  listener.close();  // no second chance: reconnects are refused from now on
   const std::string text = "time_s,top.z_mm,middle.z_mm\n" + rows_text(0, 300);
   ASSERT_EQ(::send(peer, text.data(), text.size(), 0), static_cast<ssize_t>(text.size()));
   ASSERT_TRUE(wait_for_rows(dbfile, 300));

@@ -229,16 +229,9 @@ TEST(CliMonitor, ATokenIsRequiredOnEveryRequestWhenGiven) {
 TEST(CliMonitor, BadServeInputIsOneLineNamingTheFlagAndNothingIsRecorded) {
   TempDir dir;
   const fs::path db_file = dir.path / "rig.sqlite";
-  // A port in use: another socket holds it.
-  const int holder = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(holder, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  ASSERT_EQ(::listen(holder, 1), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(holder, reinterpret_cast<sockaddr*>(&a), &len);
-  const std::string used = std::to_string(ntohs(a.sin_port));
+  const LoopbackListener holder;  // a port in use: another socket holds it
+  ASSERT_GT(holder.port(), 0);
+  const std::string used = std::to_string(holder.port());
   const std::vector<std::string> record = {"daq", "record", "--source", "virtual:?duration_s=1", "--db", db_file.string()};
   struct Case {
     std::vector<std::string> extra;
@@ -261,7 +254,6 @@ TEST(CliMonitor, BadServeInputIsOneLineNamingTheFlagAndNothingIsRecorded) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(runs_in(db_file), 0U) << c.extra[1];
   }
-  ::close(holder);
   // Binding a port below 1024 needs privileges CI has (root) and a lab PC does not: not tested.
 }
 

@@ -108,6 +108,36 @@ inline std::string body_of(const std::string& response) {
 }
 
 
+/// A listening TCP socket on 127.0.0.1, on a port the kernel picks; close-on-exec, so a rigtwin
+/// the test spawns does not inherit it. Closed on destruction (or by close()).
+class LoopbackListener {
+ public:
+  explicit LoopbackListener(int backlog = 1) {
+    mFd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof a;
+    if (mFd >= 0 && ::bind(mFd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 && ::listen(mFd, backlog) == 0 &&
+        ::getsockname(mFd, reinterpret_cast<sockaddr*>(&a), &len) == 0) {
+      mPort = ntohs(a.sin_port);
+    }
+  }
+  ~LoopbackListener() { close(); }
+  LoopbackListener(const LoopbackListener&) = delete;
+  LoopbackListener& operator=(const LoopbackListener&) = delete;
+  [[nodiscard]] int fd() const { return mFd; }
+  [[nodiscard]] std::uint16_t port() const { return mPort; }  ///< 0 if it could not listen
+  void close() {
+    if (mFd >= 0) ::close(mFd);
+    mFd = -1;
+  }
+
+ private:
+  int mFd = -1;
+  std::uint16_t mPort = 0;
+};
+
 /// The port of a URL such as "http://127.0.0.1:8080/?token=..." (0 if there is none).
 inline std::uint16_t port_of_url(const std::string& url) {
   const std::size_t host = url.find("://");

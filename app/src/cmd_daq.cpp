@@ -61,8 +61,9 @@ void run_record(const DaqArgs& a) {
   // The server first: a port in use or a missing --token fails before anything is recorded.
   std::unique_ptr<LiveMonitor> live;
   if (!a.serve.serve.empty()) {
-    live = std::make_unique<LiveMonitor>(a.serve, a.source);
-    attach_live_twin(live->status(), a.db, o.experiment_id);
+    live = std::make_unique<LiveMonitor>(a.serve, a.source, [&](monitor::LiveStatus& status) {
+      attach_live_twin(status, a.db, o.experiment_id);
+    });
     o.observer = live.get();
   } else if ((a.serve.token_option && a.serve.token_option->count() > 0) || !a.serve.fit_window_s.empty()) {
     throw InputError("--serve", "--token and --fit-window-s are for the live monitor: give --serve [ADDR:]PORT too");

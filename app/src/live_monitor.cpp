@@ -116,7 +116,9 @@ void attach_live_twin(monitor::LiveStatus& status, const std::string& db_file, s
   }
 }
 
-LiveMonitor::LiveMonitor(const ServeFlags& f, const std::string& source_label) : mSource(source_label) {
+LiveMonitor::LiveMonitor(const ServeFlags& f, const std::string& source_label,
+                         const std::function<void(monitor::LiveStatus&)>& before_serving)
+    : mSource(source_label) {
   monitor::LiveStatusOptions so;
   if (!f.fit_window_s.empty()) {
     so.fit_window_s = require_positive(parse_number(f.fit_window_s, "--fit-window-s"), "--fit-window-s");
@@ -148,6 +150,7 @@ LiveMonitor::LiveMonitor(const ServeFlags& f, const std::string& source_label) :
   monitor::RecorderHealth h;
   h.source = mSource;
   mStatus->set_health(h);
+  if (before_serving) before_serving(*mStatus);  // the first status served is already whole
   monitor::ServerContent content;
   content.page_html = monitor::page_html();
   monitor::LiveStatus* status = mStatus.get();

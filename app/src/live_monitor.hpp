@@ -4,6 +4,7 @@
 // (monitor/live_status.hpp), fed by the recorder as a RecordObserver or by a follower.
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -24,17 +25,19 @@ struct ServeFlags {
 /// Adds --serve, --token and --fit-window-s to `cmd`.
 void add_serve_options(CLI::App* cmd, ServeFlags& flags);
 
-/// The server and what it serves. Constructed before anything is recorded, so a port in use, a
-/// non-loopback address without --token or a bad token fails first (InputError naming the flag).
-/// Prints the page's URL (with its token) on stderr.
 /// The status's live twin for a recording of `experiment_id` into `db_file` (docs/monitor.md
 /// "The live twin"): the prediction from the experiment's powder's active calibration at the
 /// vibration now measured (twin/calibrated_surrogate.hpp), or a note saying what is missing.
 void attach_live_twin(monitor::LiveStatus& status, const std::string& db_file, std::optional<std::int64_t> experiment_id);
 
+/// The server and what it serves. Constructed before anything is recorded, so a port in use, a
+/// non-loopback address without --token or a bad token fails first (InputError naming the flag).
+/// `before_serving` prepares the status (the live twin) before the first request can see it.
+/// Prints the page's URL (with its token) on stderr.
 class LiveMonitor final : public record::RecordObserver {
  public:
-  LiveMonitor(const ServeFlags& flags, const std::string& source_label);
+  LiveMonitor(const ServeFlags& flags, const std::string& source_label,
+              const std::function<void(monitor::LiveStatus&)>& before_serving = {});
   ~LiveMonitor() override;
   LiveMonitor(const LiveMonitor&) = delete;
   LiveMonitor& operator=(const LiveMonitor&) = delete;

@@ -1,4 +1,4 @@
-// `rigtwin experiment add|list|show|export`: packing experiments in the project's SQLite file,
+// `rigtwin experiment add|list|show|export` (import, edit, delete, history: cmd_experiment_edit.cpp): packing experiments in the project's SQLite file,
 // with their Eq. 8 densities (seed paper) computed and stored at insert time. Inputs in lab units
 // (g, mm, Hz), checked here so every error names the flag; nothing is written on bad input.
 #include <fmt/format.h>
@@ -12,6 +12,7 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "db_cli.hpp"
+#include "experiment_cli.hpp"
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/model/error.hpp"
 
@@ -28,7 +29,7 @@ struct ExperimentArgs {
   std::string heights_before_mm, heights_after_mm;
   std::array<std::string, 3> inverter_hz{"0", "0", "0"};
   std::array<std::string, 3> eccentric{"0", "0", "0"};
-  std::string table = "top", duration_s = "0", operator_name, note;
+  std::string table = "top", duration_s = "0", operator_name, note, time;
   // show / export
   std::string id;
   std::vector<std::string> ids;
@@ -36,46 +37,6 @@ struct ExperimentArgs {
   bool json = false;
 };
 
-
-/// db field name -> the flag it came from ("heights_before_m[3]" -> "--heights-before-mm[3]").
-std::string flag_for(const std::string& field) {
-  static const std::map<std::string, std::string> cFlags = {
-      {"powder_mass_kg", "--mass-g"},
-      {"balance_resolution_kg", "--balance-resolution-g"},
-      {"heights_before_m", "--heights-before-mm"},
-      {"heights_after_m", "--heights-after-mm"},
-      {"vibration_duration_s", "--duration-s"},
-      {"inverter_frequency_x_hz", "--inverter-hz-x"},
-      {"inverter_frequency_y_hz", "--inverter-hz-y"},
-      {"inverter_frequency_z_hz", "--inverter-hz-z"},
-      {"eccentric_setting_x", "--eccentric-x"},
-      {"eccentric_setting_y", "--eccentric-y"},
-      {"eccentric_setting_z", "--eccentric-z"},
-      {"rig", "--rig"},
-      {"powder", "--powder"},
-      {"container", "--container"},
-      {"experiment", "ID"},
-  };
-  const auto bracket = field.find('[');
-  const auto it = cFlags.find(field.substr(0, bracket));
-  if (it == cFlags.end()) return field;
-  return it->second + (bracket == std::string::npos ? "" : field.substr(bracket));
-}
-
-std::int64_t parse_id(const std::string& text, const char* what) {
-  const double v = parse_number(text, what);
-  if (!(v >= 1.0) || v != static_cast<double>(static_cast<std::int64_t>(v)))
-    throw InputError(what, "expected an experiment id (a whole number >= 1), got '" + text + "'");
-  return static_cast<std::int64_t>(v);
-}
-
-std::vector<double> heights_m(const std::string& text, const char* flag) {
-  std::vector<double> out;
-  const auto mm = parse_number_list(text, flag);
-  for (std::size_t i = 0; i < mm.size(); ++i)
-    out.push_back(require_positive(mm[i], std::string(flag) + "[" + std::to_string(i) + "]") * 1e-3);
-  return out;
-}
 
 nlohmann::ordered_json to_json(const db::Experiment& e) {
   nlohmann::ordered_json j;
@@ -147,8 +108,8 @@ void run_add(const ExperimentArgs& a) {
   in.balance_resolution_kg =
       require_non_negative(parse_number(a.balance_resolution_g, "--balance-resolution-g"), "--balance-resolution-g") *
       1e-3;
-  in.heights_before_m = heights_m(a.heights_before_mm, "--heights-before-mm");
-  if (!a.heights_after_mm.empty()) in.heights_after_m = heights_m(a.heights_after_mm, "--heights-after-mm");
+  in.heights_before_m = parse_heights_mm(a.heights_before_mm, "--heights-before-mm");
+  if (!a.heights_after_mm.empty()) in.heights_after_m = parse_heights_mm(a.heights_after_mm, "--heights-after-mm");
   for (std::size_t i = 0; i < 3; ++i) {
     const std::string hz = std::string("--inverter-hz-") + cAxes[i];
     in.inverter_frequency_hz[i] = require_non_negative(parse_number(a.inverter_hz[i], hz), hz);
@@ -158,13 +119,14 @@ void run_add(const ExperimentArgs& a) {
   in.vibration_duration_s = require_non_negative(parse_number(a.duration_s, "--duration-s"), "--duration-s");
   in.operator_name = a.operator_name;
   in.note = a.note;
+  in.performed_at = a.time;
   with_db_errors([&] {
     auto conn = open_db_for_write(a.db);
     std::int64_t id = 0;
     try {
       id = db::add_experiment(conn, in);
     } catch (const InputError& e) {
-      throw InputError(flag_for(e.where()), error_message_of(e));
+      throw InputError(experiment_flag_for(e.where()), error_message_of(e));
     }
     const auto e = db::get_experiment(conn, id);
     if (a.json) print_json(to_json(e));
@@ -197,7 +159,7 @@ void run_list(const ExperimentArgs& a) {
 
 void run_show(const ExperimentArgs& a) {
   if (a.id.empty()) throw InputError("ID", "required: the experiment id (see `rigtwin experiment list`)");
-  const auto id = parse_id(a.id, "ID");
+  const auto id = parse_experiment_id(a.id, "ID");
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);
     db::Experiment e;
@@ -213,7 +175,7 @@ void run_show(const ExperimentArgs& a) {
 
 void run_export(const ExperimentArgs& a) {
   std::vector<std::int64_t> ids;
-  for (const auto& s : a.ids) ids.push_back(parse_id(s, "--id"));
+  for (const auto& s : a.ids) ids.push_back(parse_experiment_id(s, "--id"));
   with_db_errors([&] {
     auto conn = open_db_for_read(a.db);
     for (auto id : ids) {
@@ -245,6 +207,46 @@ void run_export(const ExperimentArgs& a) {
 
 }  // namespace
 
+std::string experiment_flag_for(const std::string& field) {
+  static const std::map<std::string, std::string> cFlags = {
+      {"powder_mass_kg", "--mass-g"},
+      {"balance_resolution_kg", "--balance-resolution-g"},
+      {"heights_before_m", "--heights-before-mm"},
+      {"heights_after_m", "--heights-after-mm"},
+      {"vibration_duration_s", "--duration-s"},
+      {"inverter_frequency_x_hz", "--inverter-hz-x"},
+      {"inverter_frequency_y_hz", "--inverter-hz-y"},
+      {"inverter_frequency_z_hz", "--inverter-hz-z"},
+      {"eccentric_setting_x", "--eccentric-x"},
+      {"eccentric_setting_y", "--eccentric-y"},
+      {"eccentric_setting_z", "--eccentric-z"},
+      {"rig", "--rig"},
+      {"powder", "--powder"},
+      {"container", "--container"},
+      {"experiment", "ID"},
+      {"performed_at", "--time"},
+  };
+  const auto bracket = field.find('[');
+  const auto it = cFlags.find(field.substr(0, bracket));
+  if (it == cFlags.end()) return field;
+  return it->second + (bracket == std::string::npos ? "" : field.substr(bracket));
+}
+
+std::int64_t parse_experiment_id(const std::string& text, const char* what) {
+  const double v = parse_number(text, what);
+  if (!(v >= 1.0) || v != static_cast<double>(static_cast<std::int64_t>(v)))
+    throw InputError(what, "expected an experiment id (a whole number >= 1), got '" + text + "'");
+  return static_cast<std::int64_t>(v);
+}
+
+std::vector<double> parse_heights_mm(const std::string& text, const char* flag) {
+  std::vector<double> out;
+  const auto mm = parse_number_list(text, flag);
+  for (std::size_t i = 0; i < mm.size(); ++i)
+    out.push_back(require_positive(mm[i], std::string(flag) + "[" + std::to_string(i) + "]") * 1e-3);
+  return out;
+}
+
 void add_experiment_command(CLI::App& root) {
   auto a = std::make_shared<ExperimentArgs>();
   CLI::App* cmd = root.add_subcommand("experiment", "packing experiments stored in an SQLite file (Eq. 8)");
@@ -271,6 +273,7 @@ void add_experiment_command(CLI::App& root) {
   add->add_option("--duration-s", a->duration_s, "vibration duration (s)")->capture_default_str();
   add->add_option("--operator", a->operator_name, "who ran it");
   add->add_option("--note", a->note, "free text");
+  add->add_option("--time", a->time, "when it was done (UTC: YYYY-MM-DD[ HH:MM[:SS]] or ISO 8601 with offset; default now)");
   add->add_flag("--json", a->json, "print the stored experiment as JSON");
   add->callback([a] { run_add(*a); });
 
@@ -290,6 +293,8 @@ void add_experiment_command(CLI::App& root) {
   exp->add_option("--id", a->ids, "only these experiment ids (repeatable)");
   exp->add_option("--out", a->out, "CSV file (default: stdout)");
   exp->callback([a] { run_export(*a); });
+
+  add_experiment_edit_subcommands(*cmd);
 }
 
 }  // namespace rigtwin::app

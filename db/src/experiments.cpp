@@ -5,6 +5,7 @@
 
 #include "rigtwin/db/schema.hpp"
 #include "csv_cell.hpp"
+#include "experiment_write.hpp"
 #include "validate.hpp"
 
 namespace rigtwin::db {
@@ -72,9 +73,9 @@ CarryingTable carrying_table_from_string(std::string_view text) {
   throw InputError("--table", "expected top|middle|bottom, got '" + std::string(text) + "'");
 }
 
-std::int64_t add_experiment(Connection& db, const ExperimentInput& in) {
-  // Everything is validated and Eq. 8 computed before the first write; the writes then go in one
-  // IMMEDIATE transaction, so an error or a kill leaves the file as it was.
+namespace detail {
+
+PreparedExperiment prepare_experiment(Connection& db, const ExperimentInput& in) {
   detail::require_positive(in.powder_mass_kg, "powder_mass_kg");
   detail::require_non_negative(in.balance_resolution_kg, "balance_resolution_kg");
   detail::require_non_negative(in.vibration_duration_s, "vibration_duration_s");
@@ -83,8 +84,8 @@ std::int64_t add_experiment(Connection& db, const ExperimentInput& in) {
     detail::require_finite(in.eccentric_setting[a], std::string("eccentric_setting_") + cAxes[a]);
   }
   if (in.heights_before_m.empty()) throw InputError("heights_before_m", "bed heights before vibration are required");
+  if (!in.performed_at.empty()) (void)normalize_utc_time(in.performed_at, "performed_at");
 
-  Transaction tx(db);
   if (in.rig == "yang2020") ensure_default_rig(db);
   const auto rig = find_rig(db, in.rig);
   if (!rig) throw InputError("rig", "no rig '" + in.rig + "' (known: " + known_names(db, "rigs") + ")");
@@ -94,29 +95,32 @@ std::int64_t add_experiment(Connection& db, const ExperimentInput& in) {
   if (!container)
     throw InputError("container", "no container '" + in.container + "' (known: " + known_names(db, "containers") + ")");
 
-  std::vector<PhaseDensity> phases;
-  phases.push_back({"before", in.heights_before_m,
-                    phase_density(in, *powder, *container, *rig, in.heights_before_m, "heights_before_m")});
+  PreparedExperiment p{*rig, *powder, *container, {}};
+  p.phases.push_back({"before", in.heights_before_m,
+                      phase_density(in, *powder, *container, *rig, in.heights_before_m, "heights_before_m")});
   if (!in.heights_after_m.empty())
-    phases.push_back({"after", in.heights_after_m,
-                      phase_density(in, *powder, *container, *rig, in.heights_after_m, "heights_after_m")});
+    p.phases.push_back({"after", in.heights_after_m,
+                        phase_density(in, *powder, *container, *rig, in.heights_after_m, "heights_after_m")});
+  return p;
+}
 
-  Statement st = db.prepare(
-      "INSERT INTO experiments (rig_id, powder_id, container_id, powder_mass_kg, balance_resolution_kg, "
-      "inverter_frequency_x_hz, inverter_frequency_y_hz, inverter_frequency_z_hz, eccentric_setting_x, "
-      "eccentric_setting_y, eccentric_setting_z, vibration_duration_s, carrying_table, operator, note, created_at) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  st.bind(1, rig->id).bind(2, powder->id).bind(3, container->id).bind(4, in.powder_mass_kg)
-      .bind(5, in.balance_resolution_kg);
+void bind_experiment_values(Statement& st, int first, const ExperimentInput& in) {
+  st.bind(first, in.powder_mass_kg).bind(first + 1, in.balance_resolution_kg);
   for (int a = 0; a < 3; ++a) {
-    st.bind(6 + a, in.inverter_frequency_hz[static_cast<std::size_t>(a)]);
-    st.bind(9 + a, in.eccentric_setting[static_cast<std::size_t>(a)]);
+    st.bind(first + 2 + a, in.inverter_frequency_hz[static_cast<std::size_t>(a)]);
+    st.bind(first + 5 + a, in.eccentric_setting[static_cast<std::size_t>(a)]);
   }
-  st.bind(12, in.vibration_duration_s).bind(13, model::to_string(in.table)).bind(14, in.operator_name)
-      .bind(15, in.note).bind(16, utc_now_iso8601());
-  st.run();
-  const std::int64_t id = db.last_insert_rowid();
+  st.bind(first + 8, in.vibration_duration_s).bind(first + 9, model::to_string(in.table))
+      .bind(first + 10, in.operator_name).bind(first + 11, in.note);
+}
 
+void write_phases(Connection& db, std::int64_t id, const std::vector<PhaseDensity>& phases) {
+  Statement clear_h = db.prepare("DELETE FROM height_readings WHERE experiment_id = ?");
+  clear_h.bind(1, id);
+  clear_h.run();
+  Statement clear_d = db.prepare("DELETE FROM experiment_densities WHERE experiment_id = ?");
+  clear_d.bind(1, id);
+  clear_d.run();
   Statement h = db.prepare(
       "INSERT INTO height_readings (experiment_id, phase, point_index, height_m) VALUES (?, ?, ?, ?)");
   Statement d = db.prepare(
@@ -135,6 +139,44 @@ std::int64_t add_experiment(Connection& db, const ExperimentInput& in) {
         .bind(11, r.rel_u_diameter).bind(12, r.rel_u_particle_density);
     d.run();
   }
+}
+
+}  // namespace detail
+
+ExperimentInput input_of(const Experiment& e) {
+  ExperimentInput in;
+  in.rig = e.rig_name;
+  in.powder = e.powder_name;
+  in.container = e.container_name;
+  in.powder_mass_kg = e.powder_mass_kg;
+  in.balance_resolution_kg = e.balance_resolution_kg;
+  in.inverter_frequency_hz = e.inverter_frequency_hz;
+  in.eccentric_setting = e.eccentric_setting;
+  in.vibration_duration_s = e.vibration_duration_s;
+  in.table = e.table;
+  in.operator_name = e.operator_name;
+  in.note = e.note;
+  in.performed_at = e.created_at;
+  for (const auto& p : e.phases) (p.phase == "after" ? in.heights_after_m : in.heights_before_m) = p.heights_m;
+  return in;
+}
+
+std::int64_t add_experiment(Connection& db, const ExperimentInput& in) {
+  // Everything is validated and Eq. 8 computed before the first write; the writes then go in one
+  // IMMEDIATE transaction, so an error or a kill leaves the file as it was.
+  Transaction tx(db);
+  const detail::PreparedExperiment p = detail::prepare_experiment(db, in);
+  Statement st = db.prepare(
+      "INSERT INTO experiments (rig_id, powder_id, container_id, powder_mass_kg, balance_resolution_kg, "
+      "inverter_frequency_x_hz, inverter_frequency_y_hz, inverter_frequency_z_hz, eccentric_setting_x, "
+      "eccentric_setting_y, eccentric_setting_z, vibration_duration_s, carrying_table, operator, note, created_at) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  st.bind(1, p.rig.id).bind(2, p.powder.id).bind(3, p.container.id);
+  detail::bind_experiment_values(st, 4, in);
+  st.bind(16, in.performed_at.empty() ? utc_now_iso8601() : normalize_utc_time(in.performed_at, "performed_at"));
+  st.run();
+  const std::int64_t id = db.last_insert_rowid();
+  detail::write_phases(db, id, p.phases);
   tx.commit();
   return id;
 }

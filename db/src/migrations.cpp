@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 8> cMigrations = {
+constexpr std::array<std::string_view, 9> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -317,6 +317,30 @@ CREATE TABLE twin_calibration_predictions (
   prediction_id INTEGER NOT NULL REFERENCES twin_predictions(id),
   PRIMARY KEY (calibration_id, prediction_id)
 );
+)sql",
+    // 8 -> 9: the lab's daily work (issue 18): which sheet row each imported experiment came from
+    // (its row_key is the row's values, so importing the same sheet again adds nothing), and the
+    // audit of edits and deletions (the old value of every field changed, kept after a delete:
+    // no foreign key, on purpose).
+    R"sql(
+CREATE TABLE experiment_imports (
+  experiment_id INTEGER PRIMARY KEY,
+  row_key TEXT NOT NULL UNIQUE,
+  source_file TEXT NOT NULL,
+  source_line INTEGER NOT NULL CHECK (source_line >= 1),
+  imported_at TEXT NOT NULL
+);
+CREATE TABLE experiment_audit (
+  id INTEGER PRIMARY KEY,
+  experiment_id INTEGER NOT NULL,
+  action TEXT NOT NULL CHECK (action IN ('edit', 'delete')),
+  field TEXT NOT NULL DEFAULT '',
+  old_value TEXT,
+  new_value TEXT,
+  reason TEXT NOT NULL DEFAULT '',
+  changed_at TEXT NOT NULL
+);
+CREATE INDEX experiment_audit_by_experiment ON experiment_audit(experiment_id);
 )sql",
 };
 

@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rigtwin/db/sqlite.hpp"
@@ -89,6 +90,9 @@ struct ExperimentInput {
   CarryingTable table = CarryingTable::top;
   std::string operator_name;
   std::string note;
+  /// When the experiment was done, stored as its created_at: UTC ISO 8601 as utc_now_iso8601()
+  /// writes it (db::normalize_utc_time reads a sheet's forms). Empty: now.
+  std::string performed_at;
   std::vector<double> heights_before_m;  ///< bed heights round the rim before vibration
   std::vector<double> heights_after_m;   ///< and after; may be empty (not measured yet)
 };
@@ -142,6 +146,13 @@ std::int64_t add_experiment(Connection& db, const ExperimentInput& input);
 [[nodiscard]] std::vector<Experiment> list_experiments(Connection& db);
 /// Throws InputError("experiment", "experiment 42 not found") for an unknown id.
 [[nodiscard]] Experiment get_experiment(Connection& db, std::int64_t id);
+/// Reads a time as labs write it — "2026-12-14", "2026-12-14 09:30", "2026-12-14T09:30:05.250Z",
+/// "2026-12-14T10:30:05+01:00" (no offset: UTC) — and returns it in utc_now_iso8601()'s form
+/// ("2026-12-14T09:30:05.250Z"). Throws InputError(field, ...) naming the expected forms.
+[[nodiscard]] std::string normalize_utc_time(std::string_view text, const std::string& field);
+/// The input that stores stored experiment `e` again (names, values, heights, its time): what an
+/// edit starts from.
+[[nodiscard]] ExperimentInput input_of(const Experiment& e);
 /// CSV, one row per experiment and phase, SI units in the header; every experiment if `ids` empty.
 void export_experiments_csv(Connection& db, std::ostream& out, const std::vector<std::int64_t>& ids = {});
 

@@ -299,7 +299,7 @@ void add_experiment_edit_subcommands(CLI::App& cmd) {
   auto a = std::make_shared<EditArgs>();
 
   CLI::App* imp = cmd.add_subcommand("import", "import a lab's sheet (CSV): every row checked first, nothing stored if any is bad");
-  imp->add_option("FILE", a->file, "the sheet (columns: `--template`)");
+  imp->add_option("FILE", a->file, "the sheet (columns: `--template`)")->type_name("FILE");
   add_db_option(imp, a->db, "SQLite file (created if missing)");
   imp->add_flag("--dry-run", a->dry_run, "check every row and say what would be added; store nothing");
   imp->add_flag("--template", a->template_sheet, "write an empty sheet with every column described, then stop");

@@ -23,6 +23,10 @@ std::string value_type(const std::string& name, const std::string& description) 
   if (name == "--samples") return "HZ:HZ,...";
   if (name == "--dt-s") return "SECONDS|auto";
   if (name == "--serve") return "[ADDR:]PORT";
+  if (name == "--points") return "SETTING:MM,...";
+  if (name == "--date" || name == "--calibrated-on") return "YYYY-MM-DD";
+  if (name == "--tables" || name == "--heights-per-phase") return "INT";
+  if (name == "--gain") return "NUMBER";
   static constexpr std::array<std::string_view, 11> cIntegers = {
       "--experiment", "--run", "--simulation", "--replicas", "--jobs", "--threads", "--seed", "--particles",
       "--count", "--id", "--required-heights"};
@@ -34,8 +38,9 @@ std::string value_type(const std::string& name, const std::string& description) 
   for (const auto l : cLists)
     if (name == l) return "LIST";
   // A unit among the name's words (--heights-before-mm, --inverter-hz-x, --particle-density-kg-m3).
-  static constexpr std::array<std::string_view, 14> cUnits = {"mm", "hz", "s", "g", "um", "m3", "pa", "mb",
-                                                              "rpm", "percent", "cycles", "sigmas", "std", "slip"};
+  static constexpr std::array<std::string_view, 15> cUnits = {"mm", "hz", "s", "g", "um", "m3", "pa", "mb",
+                                                              "rpm", "percent", "cycles", "sigmas", "std", "slip",
+                                                              "kg"};
   std::string_view rest = std::string_view(name).substr(2);
   while (!rest.empty()) {
     const auto dash = rest.find('-');
@@ -60,7 +65,11 @@ bool checked_required(const std::string& path, const std::string& name) {
       {"experiment add", {"--powder", "--container", "--mass-g", "--heights-before-mm"}},
       {"calibrate", {"--params", "--budget"}},
       {"motor", {"--frequency-hz"}},
-      {"powder add", {"--name", "--material"}}};
+      {"powder add", {"--name", "--material"}},
+      {"rig add", {"--name"}},
+      {"rig set-motor", {"--rig", "--axis", "--rated-speed-rpm", "--rated-frequency-hz"}},
+      {"rig calibrate-eccentric", {"--rig", "--axis", "--points"}},
+      {"sensor add", {"--rig", "--channel", "--model", "--serial", "--gain", "--offset-mm", "--unit", "--calibrated-on"}}};
   const auto it = cRequired.find(path);
   return it != cRequired.end() && std::find(it->second.begin(), it->second.end(), name) != it->second.end();
 }
@@ -144,6 +153,20 @@ const std::map<std::string, std::string>& command_examples() {
       {"export table", "rigtwin export table settled_beds --db lab.db"},
       {"export vtk", "rigtwin export vtk --db lab.db --simulation 12 --out vtk-12"},
       {"demo", "rigtwin demo --dir rigtwin-demo --jobs 2"},
+      {"rig", "rigtwin rig show lab-rig --db lab.db"},
+      {"rig add", "rigtwin rig add --db lab.db --name lab-rig --tables 3 --heights-per-phase 10"},
+      {"rig list", "rigtwin rig list --db lab.db --json"},
+      {"rig show", "rigtwin rig show lab-rig --db lab.db --json"},
+      {"rig set-motor",
+       "rigtwin rig set-motor --db lab.db --rig lab-rig --axis x --rated-speed-rpm 2880 --rated-frequency-hz 50"},
+      {"rig calibrate-eccentric",
+       "rigtwin rig calibrate-eccentric --db lab.db --rig lab-rig --axis x --points 0:0,50:0.25,100:0.5 "
+       "--reference-load-kg 2 --date 2026-11-30"},
+      {"sensor", "rigtwin sensor list --db lab.db --rig lab-rig"},
+      {"sensor add",
+       "rigtwin sensor add --db lab.db --rig lab-rig --channel top.x --model LK-G5001 --serial 1234 --gain 1.002 "
+       "--offset-mm -0.013 --unit mm --calibrated-on 2026-11-30"},
+      {"sensor list", "rigtwin sensor list --db lab.db --rig lab-rig --json"},
   };
   return cExamples;
 }

@@ -16,8 +16,10 @@
 #include "live_monitor.hpp"
 #include "rigtwin/record/recorder.hpp"
 #include "db_cli.hpp"
+#include "rig_json.hpp"
 #include "rigtwin/daq/log_format.hpp"
 #include "rigtwin/daq/virtual_rig.hpp"
+#include "rigtwin/db/rig_records.hpp"
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/db/sensor_runs.hpp"
 #include "rigtwin/model/error.hpp"
@@ -28,11 +30,31 @@ namespace {
 struct DaqArgs {
   std::string source = "virtual:";
   std::string db = cDefaultDbFile;
-  std::string experiment, duration_s, log_out, out, start_time, queue_mb, lock_timeout_s;
+  std::string experiment, duration_s, log_out, out, start_time, queue_mb, lock_timeout_s, rig;
   bool quiet = false;
   bool json = false;
   ServeFlags serve;
 };
+
+/// The sensor records in force on rig `rig` (`rigtwin sensor add`), to apply while recording.
+std::vector<record::ChannelCalibration> rig_calibrations(const std::string& file, const std::string& rig_name) {
+  std::vector<record::ChannelCalibration> out;
+  with_db_errors([&] {
+    auto conn = open_db_for_read(file);
+    const db::Rig rig = db::require_rig(conn, rig_name);
+    for (const db::SensorRecord& s : db::current_sensor_records(conn, rig.id)) {
+      nlohmann::ordered_json j = sensor_record_json(s);
+      j.erase("current");  // stored with the run: what was applied, not whether it is still in force
+      j.erase("note");
+      out.push_back({s.channel, s.gain, s.offset_m, j.dump()});
+    }
+    if (out.empty()) {
+      throw InputError("--rig", fmt::format("rig '{}' has no sensor records (add them with `rigtwin sensor add`, or "
+                                            "record without --rig)", rig.name));
+    }
+  }, {{"rig", "--rig"}});
+  return out;
+}
 
 void run_record(const DaqArgs& a) {
   record::RecordOptions o;
@@ -58,6 +80,7 @@ void run_record(const DaqArgs& a) {
     if (s > 86400) throw InputError("--lock-timeout-s", fmt::format("at most 86400 s, got {}", a.lock_timeout_s));
     o.busy_timeout_ms = static_cast<int>(std::lround(s * 1000));
   }
+  if (!a.rig.empty()) o.calibrations = rig_calibrations(a.db, a.rig);
   // The server first: a port in use or a missing --token fails before anything is recorded.
   std::unique_ptr<LiveMonitor> live;
   if (!a.serve.serve.empty()) {
@@ -69,7 +92,8 @@ void run_record(const DaqArgs& a) {
     throw InputError("--serve", "--token and --fit-window-s are for the live monitor: give --serve [ADDR:]PORT too");
   }
   record::RecordResult r;
-  with_db_errors([&] { r = record::record_run(o); }, {{o.db, "--db"}, {o.log_out, "--log-out"}});
+  with_db_errors([&] { r = record::record_run(o); },
+                 {{o.db, "--db"}, {o.log_out, "--log-out"}, {"sensor_calibration", "--rig"}});
   if (a.json) {
     print_json({{"run_id", r.run_id}, {"status", r.status}, {"samples", r.samples}, {"values", r.values},
                 {"bad_lines", r.bad_lines}, {"events", r.events}, {"gaps", r.gaps}, {"reconnects", r.reconnects},
@@ -176,6 +200,8 @@ void add_daq_command(CLI::App& root) {
       ->required();
   add_db_option(rec, args->db, "project SQLite file (created if missing)");
   rec->add_option("--experiment", args->experiment, "experiment id this run belongs to");
+  rec->add_option("--rig", args->rig, "apply this rig's sensor records (gain, offset; `rigtwin sensor add`) and store "
+                                      "them with the run");
   rec->add_option("--duration-s", args->duration_s, "stop after this much stream time (s)");
   rec->add_option("--log-out", args->log_out, "also write the samples to this CSV log");
   rec->add_option("--queue-mb", args->queue_mb, "memory between reading and writing (MiB, default 64); when full, "

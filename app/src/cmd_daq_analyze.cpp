@@ -19,6 +19,7 @@
 #include "rigtwin/daq/channel.hpp"
 #include "rigtwin/daq/vibration_estimate.hpp"
 #include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/rig_records.hpp"
 #include "rigtwin/model/error.hpp"
 
 namespace rigtwin::app {
@@ -189,7 +190,8 @@ void run_analyze(const AnalyzeArgs& a) {
     double setting = 0.0;
   };
   std::array<AxisContext, 3> axis_ctx{};
-  std::optional<model::EccentricCalibration> calibration;
+  // Per axis: the rig's eccentric calibration valid when the experiment was made.
+  std::array<std::optional<model::EccentricCalibration>, 3> calibration{};
   if (inverter.empty() && in.experiment_id) {
     with_db_errors([&] {
       auto conn = open_db_for_read(a.db);
@@ -203,15 +205,16 @@ void run_analyze(const AnalyzeArgs& a) {
           if (m.axis == "xyz"[ax]) axis_ctx[ax].motor = model::MotorModel{{m.rated_speed_rpm, m.rated_frequency_hz}, 0.0};
         }
       }
-      if (rig && !rig->calibration.empty()) {
-        std::vector<model::EccentricMeasurement> points;
-        for (const auto& c : rig->calibration) {
-          points.push_back({c.setting, static_cast<model::Axis>(c.axis - 'x'), c.amplitude_m});
-        }
+      for (std::size_t ax = 0; rig && ax < 3; ++ax) {
+        const auto rec = db::eccentric_calibration_at(conn, rig->id, "xyz"[ax], e.created_at);
+        if (!rec) continue;
         try {
-          calibration = model::fit_eccentric_calibration(points, rig->calibration.front().reference_load_kg);
+          calibration[ax] = rec->table();
+          spdlog::debug("axis {}: eccentric calibration {} ({}) valid at {}", "xyz"[ax], rec->id,
+                        rec->calibrated_on.value_or("undated"), e.created_at);
         } catch (const InputError& err) {
-          spdlog::warn("rig '{}': eccentric calibration unusable, no amplitude comparison: {}", rig->name, err.what());
+          spdlog::warn("rig '{}': eccentric calibration {} unusable, no amplitude comparison: {}", rig->name, rec->id,
+                       err.what());
         }
       }
     });
@@ -250,9 +253,10 @@ void run_analyze(const AnalyzeArgs& a) {
       } else if (ctx.inverter_hz > 0.0) {
         r.motor = daq::compare_with_motor(r.estimate->fit, ctx.inverter_hz, ctx.motor.value_or(motor));
       }
-      if (calibration && ctx.inverter_hz > 0.0) {
+      const auto& axis_calibration = calibration[static_cast<std::size_t>(ch->axis)];
+      if (axis_calibration && ctx.inverter_hz > 0.0) {
         try {
-          r.amplitude = daq::compare_with_calibration(r.estimate->fit, *calibration, ctx.setting, ch->axis);
+          r.amplitude = daq::compare_with_calibration(r.estimate->fit, *axis_calibration, ctx.setting, ch->axis);
         } catch (const InputError& err) {
           spdlog::warn("{}: no amplitude comparison: {}", r.channel, err.what());
         }

@@ -7,11 +7,15 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "db_cli.hpp"
+#include "rigtwin/db/rig_records.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/kinematics.hpp"
 #include "rigtwin/model/motor.hpp"
@@ -26,6 +30,9 @@ struct MotorArgs {
   std::string frequency_hz;
   std::string slip = "0";
   std::string amplitude_mm;
+  std::string db = cDefaultDbFile, rig, axis;  // --rig R --axis A: the nameplate stored for that motor
+  CLI::Option* speed_option = nullptr;
+  CLI::Option* frequency_option = nullptr;
   bool json = false;
 };
 
@@ -41,17 +48,40 @@ model::MotorRating parse_rating(const std::string& speed, const std::string& fre
           require_positive(parse_number(freq, "--rated-frequency-hz"), "--rated-frequency-hz")};
 }
 
-void add_rating_options(CLI::App& cmd, std::string& speed, std::string& freq) {
-  cmd.add_option("--rated-speed-rpm", speed, "nameplate speed N_e (r/min)")->capture_default_str();
-  cmd.add_option("--rated-frequency-hz", freq, "nameplate frequency f_e (Hz)")->capture_default_str();
+std::pair<CLI::Option*, CLI::Option*> add_rating_options(CLI::App& cmd, std::string& speed, std::string& freq) {
+  return {cmd.add_option("--rated-speed-rpm", speed, "nameplate speed N_e (r/min)")->capture_default_str(),
+          cmd.add_option("--rated-frequency-hz", freq, "nameplate frequency f_e (Hz)")->capture_default_str()};
+}
+
+/// The nameplate stored for rig `a.rig`'s motor on `a.axis` (`rigtwin rig set-motor`).
+model::MotorRating stored_rating(const MotorArgs& a) {
+  if (a.speed_option->count() > 0 || a.frequency_option->count() > 0) {
+    throw InputError(a.speed_option->count() > 0 ? "--rated-speed-rpm" : "--rated-frequency-hz",
+                     "give either --rig with --axis (the stored nameplate) or the nameplate's values, not both");
+  }
+  if (a.axis != "x" && a.axis != "y" && a.axis != "z")
+    throw InputError("--axis", fmt::format("expected x, y or z with --rig, got '{}'", a.axis));
+  std::optional<model::MotorRating> r;
+  with_db_errors([&] {
+    auto conn = open_db_for_read(a.db);
+    const db::Rig rig = db::require_rig(conn, a.rig);
+    for (const auto& m : rig.motors)
+      if (m.axis == a.axis[0]) r = model::MotorRating{m.rated_speed_rpm, m.rated_frequency_hz};
+    if (!r) {
+      throw InputError("--axis", fmt::format("rig '{}' has no {} motor nameplate (see `rigtwin rig set-motor`)",
+                                             rig.name, a.axis));
+    }
+  }, {{"rig", "--rig"}});
+  return *r;
 }
 
 void run_motor(const MotorArgs& a) {
   if (a.frequency_hz.empty()) {
     throw InputError("--frequency-hz", "required: the inverter output frequency (Hz)");
   }
+  if (a.rig.empty() && !a.axis.empty()) throw InputError("--axis", "goes with --rig (the rig whose motor it is)");
   model::MotorModel motor;
-  motor.rating = parse_rating(a.rated_speed_rpm, a.rated_frequency_hz);
+  motor.rating = a.rig.empty() ? parse_rating(a.rated_speed_rpm, a.rated_frequency_hz) : stored_rating(a);
   const double f = require_non_negative(parse_number(a.frequency_hz, "--frequency-hz"), "--frequency-hz");
   motor.slip = require_non_negative(parse_number(a.slip, "--slip"), "--slip");
   if (motor.slip >= 1.0) throw InputError("--slip", "must be in [0, 1), got " + a.slip);
@@ -136,7 +166,11 @@ void add_motor_command(CLI::App& root) {
   auto fit_args = std::make_shared<FitArgs>();
   CLI::App* cmd = root.add_subcommand(
       "motor", "vibration-motor speed at an inverter frequency (Eq. 2); with --amplitude-mm, Gamma (Eq. 17)");
-  add_rating_options(*cmd, args->rated_speed_rpm, args->rated_frequency_hz);
+  std::tie(args->speed_option, args->frequency_option) =
+      add_rating_options(*cmd, args->rated_speed_rpm, args->rated_frequency_hz);
+  add_db_option(cmd, args->db, "SQLite file, with --rig");
+  cmd->add_option("--rig", args->rig, "use the nameplate stored for this rig's motor on --axis (rig set-motor)");
+  cmd->add_option("--axis", args->axis, "x, y or z, with --rig");
   cmd->add_option("--frequency-hz", args->frequency_hz, "inverter output frequency f (Hz)");
   cmd->add_option("--slip", args->slip, "extra slip under load beyond the nameplate's, in [0, 1)")
       ->capture_default_str();

@@ -23,5 +23,7 @@ void add_monitor_command(CLI::App& root);     // cmd_monitor.cpp    (live page, 
 void add_report_command(CLI::App& root);      // cmd_report.cpp     (HTML report)
 void add_export_command(CLI::App& root);      // cmd_export.cpp     (CSV, VTK)
 void add_demo_command(CLI::App& root);        // cmd_demo.cpp       (the main job)
+void add_rig_command(CLI::App& root);         // cmd_rig.cpp        (rigs, motors, eccentric calibrations)
+void add_sensor_command(CLI::App& root);      // cmd_sensor.cpp     (sensor records)
 
 }  // namespace rigtwin::app

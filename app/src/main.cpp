@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   rigtwin::app::add_report_command(root);
   rigtwin::app::add_export_command(root);
   rigtwin::app::add_demo_command(root);
+  rigtwin::app::add_rig_command(root);
+  rigtwin::app::add_sensor_command(root);
 
   rigtwin::app::finish_help(root);
 

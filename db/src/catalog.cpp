@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "rigtwin/db/experiments.hpp"
+#include "rigtwin/db/rig_records.hpp"
+#include "eccentric_store.hpp"
 #include "rigtwin/db/schema.hpp"
 #include "rigtwin/model/material.hpp"
 #include "rigtwin/model/psd.hpp"
@@ -168,13 +170,13 @@ std::int64_t add_rig(Connection& db, const Rig& rig) {
         .bind(4, motor.rated_frequency_hz).bind(5, motor.note);
     m.run();
   }
-  Statement c = db.prepare(
-      "INSERT INTO eccentric_calibration (rig_id, axis, setting, amplitude_m, reference_load_kg) "
-      "VALUES (?, ?, ?, ?, ?)");
-  for (const auto& p : rig.calibration) {
-    c.bind(1, id).bind(2, std::string(1, p.axis)).bind(3, p.setting).bind(4, p.amplitude_m)
-        .bind(5, p.reference_load_kg);
-    c.run();
+  // The points given with the rig carry no date: one undated calibration per axis (valid from
+  // the start; `rig calibrate-eccentric` adds dated ones beside it).
+  for (const char axis : {'x', 'y', 'z'}) {
+    std::vector<EccentricAxisPoint> points;
+    for (const auto& p : rig.calibration)
+      if (p.axis == axis) points.push_back({p.setting, p.amplitude_m, p.reference_load_kg});
+    if (!points.empty()) detail::insert_eccentric_calibration(db, id, axis, std::nullopt, "", points);
   }
   tx.commit();
   return id;
@@ -196,11 +198,7 @@ std::optional<Rig> find_rig(Connection& db, const std::string& name_or_id) {
       "SELECT axis, rated_speed_rpm, rated_frequency_hz, note FROM rig_motors WHERE rig_id = ? ORDER BY axis");
   m.bind(1, *id);
   while (m.step()) rig.motors.push_back({m.column_text(0).at(0), m.column_double(1), m.column_double(2), m.column_text(3)});
-  Statement c = db.prepare(
-      "SELECT axis, setting, amplitude_m, reference_load_kg FROM eccentric_calibration WHERE rig_id = ? "
-      "ORDER BY axis, setting");
-  c.bind(1, *id);
-  while (c.step()) rig.calibration.push_back({c.column_text(0).at(0), c.column_double(1), c.column_double(2), c.column_double(3)});
+  rig.calibration = current_calibration_points(db, *id);
   return rig;
 }
 

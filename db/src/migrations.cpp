@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 8> cMigrations = {
+constexpr std::array<std::string_view, 9> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -317,6 +317,55 @@ CREATE TABLE twin_calibration_predictions (
   prediction_id INTEGER NOT NULL REFERENCES twin_predictions(id),
   PRIMARY KEY (calibration_id, prediction_id)
 );
+)sql",
+    // 8 -> 9: rig records (issue 18): eccentric calibrations with a date and a history (a new one
+    // never rewrites an older one; an experiment uses the one valid at its created_at), and the
+    // displacement sensors' records (model, serial, gain, offset, unit, date; a newer record for
+    // a channel supersedes the older, which stays). The undated rows of eccentric_calibration
+    // become one undated calibration per rig and axis (calibrated_on NULL: valid from the
+    // start, so old files analyse as before); that table is kept as it was and no longer written.
+    R"sql(
+CREATE TABLE eccentric_calibrations (
+  id INTEGER PRIMARY KEY,
+  rig_id INTEGER NOT NULL REFERENCES rigs(id) ON DELETE CASCADE,
+  axis TEXT NOT NULL CHECK (axis IN ('x', 'y', 'z')),
+  calibrated_on TEXT CHECK (calibrated_on IS NULL OR calibrated_on GLOB '[0-9][0-9][0-9][0-9]-[0-9][0-9]-[0-9][0-9]'),
+  note TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL
+);
+CREATE INDEX eccentric_calibrations_by_rig ON eccentric_calibrations(rig_id, axis, calibrated_on);
+CREATE TABLE eccentric_calibration_points (
+  calibration_id INTEGER NOT NULL REFERENCES eccentric_calibrations(id) ON DELETE CASCADE,
+  setting REAL NOT NULL,
+  amplitude_m REAL NOT NULL CHECK (amplitude_m >= 0),
+  reference_load_kg REAL NOT NULL CHECK (reference_load_kg >= 0),
+  PRIMARY KEY (calibration_id, setting)
+);
+INSERT INTO eccentric_calibrations (rig_id, axis, calibrated_on, note, created_at)
+  SELECT DISTINCT rig_id, axis, NULL, 'migrated from the undated eccentric_calibration table: date unknown',
+         strftime('%Y-%m-%dT%H:%M:%fZ', 'now')
+  FROM eccentric_calibration ORDER BY rig_id, axis;
+INSERT INTO eccentric_calibration_points (calibration_id, setting, amplitude_m, reference_load_kg)
+  SELECT c.id, o.setting, o.amplitude_m, o.reference_load_kg
+  FROM eccentric_calibration o JOIN eccentric_calibrations c ON c.rig_id = o.rig_id AND c.axis = o.axis;
+CREATE TABLE sensor_records (
+  id INTEGER PRIMARY KEY,
+  rig_id INTEGER NOT NULL REFERENCES rigs(id) ON DELETE CASCADE,
+  channel TEXT NOT NULL CHECK (length(channel) > 0),
+  model TEXT NOT NULL CHECK (length(model) > 0),
+  serial TEXT NOT NULL CHECK (length(serial) > 0),
+  gain REAL NOT NULL CHECK (gain <> 0),
+  offset_m REAL NOT NULL,
+  unit TEXT NOT NULL CHECK (length(unit) > 0),
+  calibrated_on TEXT NOT NULL CHECK (calibrated_on GLOB '[0-9][0-9][0-9][0-9]-[0-9][0-9]-[0-9][0-9]'),
+  note TEXT NOT NULL DEFAULT '',
+  created_at TEXT NOT NULL
+);
+CREATE INDEX sensor_records_by_channel ON sensor_records(rig_id, channel, id);
+-- The record in force per rig and channel: the newest one added.
+CREATE VIEW sensor_records_current AS
+  SELECT s.* FROM sensor_records s
+  WHERE s.id = (SELECT max(t.id) FROM sensor_records t WHERE t.rig_id = s.rig_id AND t.channel = s.channel);
 )sql",
 };
 

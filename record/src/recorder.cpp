@@ -9,6 +9,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -225,12 +226,62 @@ class BackpressureReporter {
   std::uint64_t mEvents = 0;
 };
 
+/// Values already calibrated (a log exported from a run recorded with sensor records) must not
+/// be calibrated twice.
+void refuse_calibrated_source(const daq::LogMetadata& meta) {
+  if (meta.get(kSensorCalibrationKey)) {
+    throw InputError("sensor_calibration",
+                     fmt::format("the source's metadata has '{}' already: its values were calibrated when first "
+                                 "recorded; record it without sensor records, unchanged",
+                                 kSensorCalibrationKey));
+  }
+}
+
+/// A sensor record resolved to its column of the run.
+struct AppliedCalibration {
+  std::size_t column = 0;
+  double gain = 1.0;
+  double offset_m = 0.0;
+};
+
+/// The records that name a channel of the source, and the metadata that stores them with the run.
+std::vector<AppliedCalibration> resolve_calibrations(const std::vector<ChannelCalibration>& records,
+                                                     const std::vector<daq::Channel>& channels, daq::LogMetadata& meta) {
+  std::vector<AppliedCalibration> applied;
+  if (records.empty()) return applied;
+  refuse_calibrated_source(meta);
+  nlohmann::json stored = nlohmann::json::array();
+  std::string named, present;
+  for (const auto& c : channels) present += (present.empty() ? "" : ",") + c.name();
+  for (const auto& r : records) {
+    named += (named.empty() ? "" : ",") + r.channel;
+    for (std::size_t i = 0; i < channels.size(); ++i) {
+      if (channels[i].name() != r.channel) continue;
+      applied.push_back({i, r.gain, r.offset_m});
+      stored.push_back(nlohmann::json::parse(r.record_json));
+    }
+  }
+  if (applied.empty()) {
+    throw InputError("sensor_calibration", fmt::format("no sensor record names a channel of the source (records: {}; "
+                                                       "source channels: {})", named, present));
+  }
+  std::string raw;
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    if (std::none_of(applied.begin(), applied.end(), [i](const AppliedCalibration& a) { return a.column == i; }))
+      raw += (raw.empty() ? "" : ",") + channels[i].name();
+  }
+  if (!raw.empty()) spdlog::warn("no sensor record for {}: recorded as the source gives them", raw);
+  meta.set(kSensorCalibrationKey, stored.dump());
+  return applied;
+}
+
 }  // namespace
 
 RecordResult record_run(const RecordOptions& opt) {
   RecordResult result;
   auto source = daq::open_source(opt.source);  // a bad URI or replay header fails before the
   source->start();                             // file is touched
+  if (!opt.calibrations.empty()) refuse_calibrated_source(source->metadata());
   std::optional<db::Connection> conn;
   conn.emplace(db::open_database(opt.db, db::OpenMode::read_write_create, opt.busy_timeout_ms));
   for (const std::int64_t id : db::running_runs(*conn, true)) {
@@ -276,13 +327,16 @@ RecordResult record_run(const RecordOptions& opt) {
     return p;
   };
 
+  std::vector<AppliedCalibration> calibrations;  // resolved on the run's channels
   auto create_run = [&](const std::vector<daq::Channel>& channels, double resolution) {
+    daq::LogMetadata meta = source->metadata();
+    calibrations = resolve_calibrations(opt.calibrations, channels, meta);
     db::SensorRunInfo info;
     info.source_uri = opt.source;
     info.experiment_id = opt.experiment_id;
     for (const auto& c : channels) info.channels.push_back(c.name());
     info.tick_resolution_s = resolution;
-    info.metadata_json = metadata_json(source->metadata());
+    info.metadata_json = metadata_json(meta);
     writer = std::make_unique<db::SensorRunWriter>(*conn, info);
     run_width = std::max<std::size_t>(1, channels.size());
     result.run_id = writer->run_id();
@@ -291,7 +345,7 @@ RecordResult record_run(const RecordOptions& opt) {
       log_file.open(opt.log_out, std::ios::binary | std::ios::trunc);
       if (!log_file) throw InputError(opt.log_out, "cannot write the CSV copy of the samples here");
       log_writer = std::make_unique<daq::LogWriter>(log_file, channels, resolution);
-      log_writer->write_metadata(source->metadata());
+      log_writer->write_metadata(meta);
       log_writer->write_header();
     }
     for (const auto& e : early_errors) writer->quarantine(e.line_number, e.raw, e.reason);
@@ -334,6 +388,15 @@ RecordResult record_run(const RecordOptions& opt) {
         }
       }
       if (rows > 0) last_tick = batch.samples.ticks[rows - 1];
+      // Sensor records before anyone sees the values: the monitor, the database and the CSV copy
+      // all hold calibrated values (NaN, a missing value, stays NaN).
+      for (const AppliedCalibration& c : calibrations) {
+        const std::size_t w = batch.samples.width();
+        for (std::size_t r = 0; r < rows; ++r) {
+          double& v = batch.samples.values_m[r * w + c.column];
+          v = c.gain * v + c.offset_m;
+        }
+      }
       result.samples += rows;
       result.values += rows * batch.samples.width();
       result.bad_lines += batch.errors.size();

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -22,6 +23,7 @@
 #include "rigtwin/twin/scene.hpp"
 #include "rigtwin/twin/vibration.hpp"
 #include "calibration_query.hpp"
+#include "rigtwin/db/rig_records.hpp"
 
 namespace rigtwin::report {
 namespace {
@@ -37,16 +39,20 @@ struct ExperimentFacts {
   double setting = 0.0;
 };
 
-std::optional<model::EccentricCalibration> calibration_of(const db::Rig& rig) {
-  if (rig.calibration.empty()) return std::nullopt;
-  std::vector<model::EccentricMeasurement> pts;
-  for (const auto& c : rig.calibration) pts.push_back({c.setting, static_cast<model::Axis>(c.axis - 'x'), c.amplitude_m});
-  try {
-    return model::fit_eccentric_calibration(pts, rig.calibration.front().reference_load_kg);
-  } catch (const InputError& e) {
-    spdlog::warn("rig '{}': eccentric calibration unusable in the report: {}", rig.name, e.what());
-    return std::nullopt;
+/// Per axis, the rig's eccentric calibration valid when the experiment was made.
+std::array<std::optional<model::EccentricCalibration>, 3> calibration_at(db::Connection& conn, const db::Rig& rig,
+                                                                         const std::string& when) {
+  std::array<std::optional<model::EccentricCalibration>, 3> out{};
+  for (std::size_t ax = 0; ax < 3; ++ax) {
+    const auto rec = db::eccentric_calibration_at(conn, rig.id, "xyz"[ax], when);
+    if (!rec) continue;
+    try {
+      out[ax] = rec->table();
+    } catch (const InputError& e) {
+      spdlog::warn("rig '{}': eccentric calibration {} unusable in the report: {}", rig.name, rec->id, e.what());
+    }
   }
+  return out;
 }
 
 std::optional<model::MotorModel> motor_of(const db::Rig& rig, char axis) {
@@ -158,7 +164,7 @@ report::ReportData load_report_data(db::Connection& conn, const ReportSource& so
     for (const auto& e : exps) {
       if (!rigs.count(e.rig_id)) rigs[e.rig_id] = *db::find_rig(conn, std::to_string(e.rig_id));
       const db::Rig& rig = rigs[e.rig_id];
-      const auto calib = calibration_of(rig);
+      const auto calib = calibration_at(conn, rig, e.created_at);
       if (!powders.count(e.powder_id)) powders[e.powder_id] = *db::find_powder(conn, std::to_string(e.powder_id));
       ExperimentFacts f{e, std::nullopt, std::nullopt, std::nullopt, 0.0};
       try {
@@ -221,9 +227,9 @@ report::ReportData load_report_data(db::Connection& conn, const ReportSource& so
           if (const auto motor = motor_of(rig, "xyz"[ax]))
             f.frequency_hz = motor->excitation_frequency_hz(e.inverter_frequency_hz[static_cast<std::size_t>(ax)]);
         }
-        if (calib) {
+        if (const auto& c = calib[static_cast<std::size_t>(ax)]) {
           try {
-            const double a = calib->amplitude_m(e.eccentric_setting[static_cast<std::size_t>(ax)], static_cast<model::Axis>(ax));
+            const double a = c->amplitude_m(e.eccentric_setting[static_cast<std::size_t>(ax)], static_cast<model::Axis>(ax));
             calibrated = std::max(calibrated.value_or(0.0), a);
           } catch (const InputError&) {
             // setting outside the calibration: fall back to the measured amplitude

@@ -38,6 +38,8 @@ struct Rig {
   int table_count = 3;
   std::string note;
   std::vector<RigMotor> motors;
+  /// add_rig: undated points (one calibration per axis); find_rig: the newest calibration of each
+  /// axis. Dated ones and their history: rig_records.hpp.
   std::vector<CalibrationPoint> calibration;
 };
 

@@ -44,6 +44,18 @@ class RecordObserver {
   virtual void on_finished(const std::string& status, const RecordProgress& progress) = 0;
 };
 
+/// The key of a run's metadata under which the sensor records applied to it are stored (a JSON
+/// array as a string). A source whose own metadata has it carries calibrated values already.
+inline constexpr const char* kSensorCalibrationKey = "sensor_calibration";
+
+/// A sensor record to apply while recording: calibrated = gain * raw + offset_m on `channel`.
+struct ChannelCalibration {
+  std::string channel;      ///< "top.x"
+  double gain = 1.0;        ///< dimensionless
+  double offset_m = 0.0;
+  std::string record_json;  ///< the record as stored with the run (one JSON object)
+};
+
 struct RecordOptions {
   std::string source;
   std::string db;
@@ -54,6 +66,11 @@ struct RecordOptions {
   std::size_t queue_bytes = std::size_t{64} << 20;  ///< read-ahead between source and database
   int busy_timeout_ms = 5000;        ///< wait this long for another process's write lock at start
   RecordObserver* observer = nullptr;  ///< watches the recording (not owned), if set
+  /// Applied to the channels they name before the values reach the observer, the database and
+  /// the CSV copy; the applied ones are stored in the run's metadata under kSensorCalibrationKey.
+  /// Refused (InputError "sensor_calibration", nothing recorded) when the source's metadata has
+  /// that key already, or when none names a channel of the source.
+  std::vector<ChannelCalibration> calibrations;
 };
 
 struct RecordResult {

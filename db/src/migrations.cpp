@@ -341,6 +341,7 @@ CREATE TABLE experiment_audit (
   changed_at TEXT NOT NULL
 );
 CREATE INDEX experiment_audit_by_experiment ON experiment_audit(experiment_id);
+)sql",
     // 9 -> 10: rig records (issue 18): eccentric calibrations with a date and a history (a new one
     // never rewrites an older one; an experiment uses the one valid at its created_at), and the
     // displacement sensors' records (model, serial, gain, offset, unit, date; a newer record for

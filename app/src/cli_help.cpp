@@ -117,6 +117,7 @@ const std::map<std::string, std::string>& command_examples() {
       {"daq runs", "rigtwin daq runs --db lab.db --json"},
       {"daq simulate", "rigtwin daq simulate --source 'virtual:?table=top&fx=30&ax_mm=0.5' --out virtual.csv"},
       {"daq analyze", "rigtwin daq analyze --log examples/logs/virtual-30hz.csv --json"},
+      {"daq export", "rigtwin daq export --db lab.db --run 4 --out run-4.csv"},
       {"sim", "rigtwin sim run examples/scenes/hertz_collision.toml --json"},
       {"sim run", "rigtwin sim run examples/scenes/s2_vibrate.toml --out s2 --threads 2"},
       {"sim check", "rigtwin sim check examples/scenes/s2_vibrate.toml"},

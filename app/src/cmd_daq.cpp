@@ -1,4 +1,4 @@
-// `rigtwin daq record|runs|simulate` (and `daq analyze`, registered from cmd_daq_analyze.cpp):
+// `rigtwin daq record|runs|simulate` (and `daq analyze` and `daq export`, registered from their own files):
 // displacement streams from serial, TCP, a replayed log or the virtual rig (daq/) into the
 // project's SQLite file (db/). Sources are named by URI; see docs/daq-format.md.
 #include <fmt/format.h>
@@ -200,6 +200,7 @@ void add_daq_command(CLI::App& root) {
   sim->callback([args] { run_simulate(*args); });
 
   add_daq_analyze_subcommand(*daq);
+  add_daq_export_subcommand(*daq);
 }
 
 }  // namespace rigtwin::app

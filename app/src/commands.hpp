@@ -14,6 +14,7 @@ void add_powder_command(CLI::App& root);      // cmd_powder.cpp     (db/)
 void add_container_command(CLI::App& root);   // cmd_container.cpp  (db/)
 void add_daq_command(CLI::App& root);         // cmd_daq.cpp        (daq/ -> db/)
 void add_daq_analyze_subcommand(CLI::App& daq);  // cmd_daq_analyze.cpp, called by add_daq_command
+void add_daq_export_subcommand(CLI::App& daq);   // cmd_daq_export.cpp, called by add_daq_command
 void add_sim_command(CLI::App& root);         // cmd_sim.cpp        (sim/)
 void add_twin_command(CLI::App& root);        // cmd_twin.cpp       (db -> sim -> db)
 void add_sweep_command(CLI::App& root);       // cmd_sweep.cpp      (parameter grids)

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "rigtwin/daq/decimal_unit.hpp"
 #include "rigtwin/daq/log_format.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/number_text.hpp"
@@ -202,7 +203,7 @@ void LogLineParser::parse_row(std::string_view inLine, ReadBatch& out) {
       mRow[c] = std::numeric_limits<double>::quiet_NaN();  // a missing reading
       continue;
     }
-    const auto v = parse_double(text);
+    const auto v = parse_decimal_in_unit(text, -3);  // mm -> m, exactly (decimal_unit.hpp)
     if (!v) {
       reject(fmt::format("{}: not a number: '{}'", mChannels[c].csv_column(), text));
       return;
@@ -212,7 +213,7 @@ void LogLineParser::parse_row(std::string_view inLine, ReadBatch& out) {
                          mChannels[c].csv_column(), text));
       return;
     }
-    mRow[c] = *v * 1e-3;  // mm -> m
+    mRow[c] = *v;
   }
   const std::int64_t tick = to_ticks(*t, mResolution_s);
   if (!mTiming.observe(tick, out.events)) {

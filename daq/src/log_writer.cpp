@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "rigtwin/daq/decimal_unit.hpp"
 #include "rigtwin/daq/log_format.hpp"
 
 namespace rigtwin::daq {
@@ -72,8 +73,8 @@ void LogWriter::write_row(std::int64_t inTick, const double* inValues_m) {
   mLine += format_time(inTick, mResolution_s);
   for (std::size_t c = 0; c < mChannels.size(); ++c) {
     mLine += ',';
-    const double v_mm = inValues_m[c] * 1e3 + 0.0;  // m -> mm; + 0.0 turns -0 into 0
-    if (std::isfinite(v_mm)) append_double(mLine, v_mm, 10);
+    // m -> mm as the shortest text the parser reads back to the same bits (NaN: empty field)
+    append_decimal_in_unit(mLine, inValues_m[c], -3);
   }
   mLine += '\n';
   mOut << mLine;

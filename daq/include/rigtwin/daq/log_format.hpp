@@ -74,7 +74,8 @@ class LogLineParser {
 };
 
 /// Writes the format: metadata, header, rows. Times are written from the integer ticks (exact
-/// for decimal resolutions like 1 µs), values in mm with round-trip precision; NaN as empty.
+/// for decimal resolutions like 1 µs), values in mm as the shortest text that LogLineParser reads
+/// back to the identical metre value (decimal_unit.hpp; -0 stays -0); NaN as empty.
 class LogWriter {
  public:
   LogWriter(std::ostream& out, std::vector<Channel> inChannels,

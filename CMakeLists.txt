@@ -44,6 +44,10 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)            # the surrogate's hyperparameters and acquisitions (twin/)
+# `rigtwin export hdf5` (db/): Debian's serial libhdf5-dev, through its pkg-config file (FindHDF5's C
+# component needs the C language enabled, and Debian ships no HDF5 CMake package).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 

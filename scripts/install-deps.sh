@@ -7,6 +7,7 @@ PKGS=(cmake ninja-build g++ pkg-config sqlite3
       libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
       libjs-chart.js  # Chart.js, built into the live monitor's page (monitor/)
       libnlopt-cxx-dev  # the calibration's surrogate and the optimiser (twin/)
+      libhdf5-dev  # `rigtwin export hdf5` (db/): one file for Python (h5py) and Matlab users
       libgtest-dev libgmock-dev libbenchmark-dev
       help2man  # man pages from --help (cmake/RigtwinMan.cmake)
       dpkg-dev  # dpkg-shlibdeps: the .deb's Depends (cmake/RigtwinInstall.cmake)

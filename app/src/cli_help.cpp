@@ -144,6 +144,7 @@ const std::map<std::string, std::string>& command_examples() {
       {"export scene", "rigtwin export scene --db lab.db --simulation 12 --out scene-12.toml"},
       {"export table", "rigtwin export table settled_beds --db lab.db"},
       {"export vtk", "rigtwin export vtk --db lab.db --simulation 12 --out vtk-12"},
+      {"export hdf5", "rigtwin export hdf5 --db lab.db --out lab.h5 --runs 3,4"},
       {"demo", "rigtwin demo --dir rigtwin-demo --jobs 2"},
   };
   return cExamples;

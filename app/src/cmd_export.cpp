@@ -1,20 +1,24 @@
 // `rigtwin export`: CSV of any stored table or of a simulation's time series, the scene text of
 // a simulation (to rerun it with `rigtwin sim run`), and the VTK files of a twin run for
-// ParaView (issue 5 "Export"). CSV headers carry the units.
+// ParaView (issue 5 "Export"), and one HDF5 file of it all (issue 18). CSV headers carry the units.
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "db_cli.hpp"
+#include "output_file.hpp"
+#include "rigtwin/db/hdf5_export.hpp"
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/simulations.hpp"
 #include "rigtwin/db/table_export.hpp"
 #include "rigtwin/model/error.hpp"
+#include "rigtwin/model/number_text.hpp"
 
 namespace rigtwin::app {
 namespace {
@@ -24,6 +28,8 @@ namespace fs = std::filesystem;
 struct ExportArgs {
   std::string db = cDefaultDbFile, out, table;
   std::int64_t simulation = 0;
+  std::string experiments, runs, simulations;  // hdf5: id lists, empty = all
+  bool force = false, json = false;
 };
 
 // Writes to --out (atomically: a reader never sees half a file) or stdout.
@@ -81,11 +87,46 @@ void export_vtk(const ExportArgs& a) {
   }
 }
 
+/// "3,5 7" -> {3, 5, 7}; nullopt when the flag was not given (everything of that kind).
+std::optional<std::vector<std::int64_t>> id_list(const std::string& text, const char* flag) {
+  if (text.empty()) return std::nullopt;
+  std::vector<std::int64_t> ids;
+  for (const auto& t : split_names(text)) {
+    const auto id = model::parse_integer(t);
+    if (!id || *id < 1) throw InputError(flag, fmt::format("expected ids (positive integers) like 1,2,5, got '{}'", t));
+    ids.push_back(*id);
+  }
+  return ids;
+}
+
+void export_hdf5(const ExportArgs& a) {
+  db::Hdf5Selection sel;
+  sel.experiments = id_list(a.experiments, "--experiments");
+  sel.sensor_runs = id_list(a.runs, "--runs");
+  sel.simulations = id_list(a.simulations, "--simulations");
+  OutputFile file(a.out, a.force);  // HDF5 writes the temporary; renamed only when it is complete
+  db::Hdf5ExportSummary s;
+  with_db_errors(
+      [&] {
+        auto conn = open_db_for_read(a.db);
+        s = db::export_hdf5(conn, file.temp_path(), sel);
+      },
+      {{"experiment", "--experiments"}, {"--run", "--runs"}, {"--simulation", "--simulations"}, {"hdf5", "--out"}});
+  file.commit();
+  if (a.json) {
+    print_json({{"out", a.out}, {"experiments", s.experiments}, {"sensor_runs", s.sensor_runs},
+                {"simulations", s.simulations}, {"rigtwin_hdf5_version", db::kHdf5FormatVersion}});
+  } else {
+    std::cout << fmt::format("{} experiments, {} sensor runs, {} simulations to {}\n", s.experiments, s.sensor_runs,
+                             s.simulations, a.out);
+  }
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& root) {
   auto a = std::make_shared<ExportArgs>();
-  auto* cmd = root.add_subcommand("export", "CSV of stored tables and series, scene text and VTK of simulations");
+  auto* cmd = root.add_subcommand("export", "CSV of stored tables and series, scene text and VTK of simulations, HDF5 of it all");
   cmd->require_subcommand(1);
   auto common = [&](CLI::App* c, const char* out_help) {
     add_db_option(c, a->db, "project SQLite file");
@@ -122,6 +163,16 @@ void add_export_command(CLI::App& root) {
   common(vtk, "folder (default: simulation-ID-vtk)");
   vtk->add_option("--simulation", a->simulation, "simulation id")->required();
   vtk->callback([a] { export_vtk(*a); });
+  auto* h5 = cmd->add_subcommand("hdf5", "experiments, sensor runs and simulations in one HDF5 file, units as "
+                                         "attributes (docs/hdf5.md), for Python and Matlab");
+  add_db_option(h5, a->db, "project SQLite file");
+  h5->add_option("--out", a->out, "HDF5 file to write (.h5)")->required();
+  h5->add_flag("--force", a->force, "overwrite --out if it exists");
+  h5->add_option("--experiments", a->experiments, "comma-separated experiment ids (default: all)")->type_name("LIST");
+  h5->add_option("--runs", a->runs, "comma-separated sensor run ids (default: all)")->type_name("LIST");
+  h5->add_option("--simulations", a->simulations, "comma-separated simulation ids (default: all)")->type_name("LIST");
+  h5->add_flag("--json", a->json, "print the summary as JSON");
+  h5->callback([a] { export_hdf5(*a); });
 }
 
 }  // namespace rigtwin::app

@@ -12,7 +12,7 @@ if(LONG_TEST_SOURCES)
 endif()
 if(TEST_SOURCES)
   rigtwin_add_test(test_app SOURCES ${TEST_SOURCES} DEPS rigtwin::model rigtwin::db rigtwin::daq rigtwin::twin
-    nlohmann_json::nlohmann_json LABELS "cli;app" TIMEOUT 900)
+    nlohmann_json::nlohmann_json PkgConfig::HDF5 LABELS "cli;app" TIMEOUT 900)
   target_compile_definitions(test_app PRIVATE RIGTWIN_BINARY="$<TARGET_FILE:rigtwin>"
     RIGTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # In unity batches of 6 like every test executable (rigtwin_add_test): the CLI tests share gtest,

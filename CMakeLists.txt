@@ -29,6 +29,9 @@ set(RIGTWIN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,und
 option(RIGTWIN_FUZZ "Build libFuzzer harnesses (clang only)" OFF)
 option(RIGTWIN_TEST_PCH "Precompiled headers for the test executables (cmake/RigtwinPch.cmake)" ON)
 option(RIGTWIN_UNITY "Unity builds of the libraries and test executables (cmake/RigtwinWarnings.cmake)" ON)
+# The Python module (python/, docs/python.md): built when pybind11 and Python's headers are found
+# (a status message says why not otherwise); never under RIGTWIN_SANITIZE.
+option(RIGTWIN_PYTHON "Build the Python module rigtwin (pybind11) in build/python/" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -83,6 +86,9 @@ add_subdirectory(twin)
 add_subdirectory(report)
 add_subdirectory(monitor)
 add_subdirectory(app)
+if(RIGTWIN_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installed layout, the CMake package and the .deb (cmake/RigtwinInstall.cmake, docs/install.md).
 include(RigtwinInstall)

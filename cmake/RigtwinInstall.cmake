@@ -6,6 +6,7 @@
 #   lib/cmake/rigtwin/                           rigtwinConfig.cmake, its version file, targets
 #   share/rigtwin/examples/                      the demo's bundled data, scenes and logs
 #   share/doc/rigtwin/                           README, docs/, LICENSE, CHANGELOG, CITATION.cff
+#   lib/python3/dist-packages/rigtwin*.so        the Python module, where built (python/CMakeLists.txt)
 include(CMakePackageConfigHelpers)
 
 get_property(RIGTWIN_EXPORTED_LIBRARIES GLOBAL PROPERTY RIGTWIN_LIBRARIES)
@@ -42,6 +43,11 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The Python module (python/, in /usr/lib/python3/dist-packages) imports numpy when it makes its
+# arrays: a Recommends, since the command itself needs neither Python nor numpy.
+if(TARGET rigtwin_python)
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-numpy, python3-pandas")
+endif()
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "libeigen3-dev, libsqlite3-dev, libboost-dev, libspdlog-dev, libtomlplusplus-dev, nlohmann-json3-dev, libnlopt-cxx-dev, cmake")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "${PROJECT_DESCRIPTION}

@@ -10,6 +10,8 @@ PKGS=(cmake ninja-build g++ pkg-config sqlite3
       libgtest-dev libgmock-dev libbenchmark-dev
       help2man  # man pages from --help (cmake/RigtwinMan.cmake)
       dpkg-dev  # dpkg-shlibdeps: the .deb's Depends (cmake/RigtwinInstall.cmake)
+      pybind11-dev python3-dev  # the Python module rigtwin (python/, docs/python.md)
+      python3-numpy python3-pandas  # its arrays, and the tests of it and of docs/python.md
       e2fsprogs mount)  # mkfs.ext4 and loop mounts: the read-only file system fault tests
 if [[ "${RIGTWIN_EXTRA_PKGS:-}" != "" ]]; then read -r -a extra <<<"$RIGTWIN_EXTRA_PKGS"; PKGS+=("${extra[@]}"); fi
 missing=()

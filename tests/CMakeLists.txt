@@ -7,3 +7,8 @@ foreach(module model sim daq db record twin report monitor app install)
     add_subdirectory(${module})
   endif()
 endforeach()
+# The Python module's tests (tests/python/CMakeLists.txt), when the module and numpy/pandas are there.
+get_property(rigtwin_python_for_tests GLOBAL PROPERTY RIGTWIN_PYTHON_EXECUTABLE)
+if(TARGET rigtwin_python AND rigtwin_python_for_tests)
+  add_subdirectory(python)
+endif()

@@ -15,7 +15,7 @@ namespace rigtwin::db {
 namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
-constexpr std::array<std::string_view, 8> cMigrations = {
+constexpr std::array<std::string_view, 9> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (
@@ -317,6 +317,94 @@ CREATE TABLE twin_calibration_predictions (
   prediction_id INTEGER NOT NULL REFERENCES twin_predictions(id),
   PRIMARY KEY (calibration_id, prediction_id)
 );
+)sql",
+    // 8 -> 9: views for pandas (issue 18 "Python"): pd.read_sql("SELECT * FROM experiments_view",
+    // con) gives one typed row per experiment with names instead of ids and every column's unit in
+    // its name, nothing to decode or pivot by hand. Views only: no data moves, old files migrate.
+    // Sensor samples stay BLOBs of little-endian doubles (SQLite 3.40 cannot unpack them in SQL):
+    // sensor_runs_view summarises the runs, the Python module (docs/python.md) reads the samples.
+    R"sql(
+CREATE VIEW experiments_view AS
+SELECT e.id AS experiment_id, r.name AS rig, p.name AS powder, c.name AS container,
+  e.powder_mass_kg, e.balance_resolution_kg, p.material_key, p.particle_density_kg_m3,
+  c.inner_diameter_m AS container_inner_diameter_m, c.height_m AS container_height_m,
+  e.inverter_frequency_x_hz, e.inverter_frequency_y_hz, e.inverter_frequency_z_hz,
+  e.eccentric_setting_x, e.eccentric_setting_y, e.eccentric_setting_z,
+  e.vibration_duration_s, e.carrying_table, e.operator, e.note, e.created_at,
+  b.packing_density AS packing_density_before, b.standard_uncertainty AS packing_density_before_u,
+  b.bulk_density_kg_m3 AS bulk_density_before_kg_m3, b.mean_height_m AS mean_height_before_m,
+  b.height_std_m AS height_std_before_m,
+  a.packing_density AS packing_density_after, a.standard_uncertainty AS packing_density_after_u,
+  a.bulk_density_kg_m3 AS bulk_density_after_kg_m3, a.mean_height_m AS mean_height_after_m,
+  a.height_std_m AS height_std_after_m,
+  a.packing_density - b.packing_density AS packing_density_gain
+FROM experiments e
+JOIN rigs r ON r.id = e.rig_id
+JOIN powders p ON p.id = e.powder_id
+JOIN containers c ON c.id = e.container_id
+LEFT JOIN experiment_densities b ON b.experiment_id = e.id AND b.phase = 'before'
+LEFT JOIN experiment_densities a ON a.experiment_id = e.id AND a.phase = 'after';
+CREATE VIEW height_readings_view AS
+SELECT h.experiment_id, p.name AS powder, c.name AS container, h.phase, h.point_index, h.height_m
+FROM height_readings h
+JOIN experiments e ON e.id = h.experiment_id
+JOIN powders p ON p.id = e.powder_id
+JOIN containers c ON c.id = e.container_id;
+CREATE VIEW sensor_runs_view AS
+SELECT r.id AS run_id, r.experiment_id, r.source_uri, r.channels,
+  length(r.channels) - length(replace(r.channels, ',', '')) + 1 AS channel_count,
+  r.status, r.tick_resolution_s,
+  (SELECT count(*) FROM sensor_samples s WHERE s.run_id = r.id) AS sample_count,
+  (SELECT min(s.tick) FROM sensor_samples s WHERE s.run_id = r.id) * r.tick_resolution_s AS first_time_s,
+  (SELECT max(s.tick) FROM sensor_samples s WHERE s.run_id = r.id) * r.tick_resolution_s AS last_time_s,
+  (SELECT count(*) FROM sensor_quarantine q WHERE q.run_id = r.id) AS quarantined_count,
+  (SELECT count(*) FROM sensor_events v WHERE v.run_id = r.id) AS event_count,
+  r.started_at, r.ended_at, r.recorder_host, r.metadata_json
+FROM sensor_runs r;
+CREATE VIEW sensor_events_view AS
+SELECT v.run_id, v.tick * r.tick_resolution_s AS time_s, v.kind, v.detail
+FROM sensor_events v JOIN sensor_runs r ON r.id = v.run_id;
+CREATE VIEW simulations_view AS
+SELECT s.id AS simulation_id, s.kind, s.series_name, s.experiment_id, p.name AS powder, c.name AS container,
+  s.status, s.particle_count, s.seed, s.threads, s.dt_s, s.wall_s,
+  mx.amplitude_m AS amplitude_x_m, mx.frequency_hz AS frequency_x_hz, mx.phase_rad AS phase_x_rad,
+  my.amplitude_m AS amplitude_y_m, my.frequency_hz AS frequency_y_hz, my.phase_rad AS phase_y_rad,
+  mz.amplitude_m AS amplitude_z_m, mz.frequency_hz AS frequency_z_hz, mz.phase_rad AS phase_z_rad,
+  (SELECT value FROM simulation_results k WHERE k.simulation_id = s.id AND k.key = 'packing_density_bulk_eq8')
+    AS packing_density_bulk_eq8,
+  s.code_version, s.content_hash, s.output_dir, s.created_at
+FROM simulations s
+LEFT JOIN powders p ON p.id = s.powder_id
+LEFT JOIN containers c ON c.id = s.container_id
+LEFT JOIN simulation_motion mx ON mx.simulation_id = s.id AND mx.axis = 'x'
+LEFT JOIN simulation_motion my ON my.simulation_id = s.id AND my.axis = 'y'
+LEFT JOIN simulation_motion mz ON mz.simulation_id = s.id AND mz.axis = 'z';
+CREATE VIEW simulation_results_view AS
+SELECT k.simulation_id, s.kind, s.experiment_id, k.key, k.value, k.unit
+FROM simulation_results k JOIN simulations s ON s.id = k.simulation_id;
+CREATE VIEW simulation_series_view AS
+SELECT t.simulation_id, s.kind, s.experiment_id, t.name, t.t_s, t.value
+FROM simulation_series t JOIN simulations s ON s.id = t.simulation_id;
+CREATE VIEW twin_predictions_view AS
+SELECT t.id AS prediction_id, t.experiment_id, p.name AS powder, c.name AS container,
+  t.quantity, t.extrapolated_to_s, t.value, t.u, t.u_replicas, t.u_extrapolation, t.u_size,
+  t.raw_value, t.size_error, t.correction, t.law, t.replicas, t.particles, t.converged, t.code_version, t.created_at
+FROM twin_predictions t
+LEFT JOIN experiments x ON x.id = t.experiment_id
+LEFT JOIN powders p ON p.id = x.powder_id
+LEFT JOIN containers c ON c.id = x.container_id;
+CREATE VIEW twin_calibration_parameters_view AS
+SELECT k.id AS calibration_id, p.name AS powder, k.created_at, k.status, k.active, k.code_version,
+  q.name AS parameter, q.unit, q.prior_lo, q.prior_hi, q.mean, q.sd, q.ci68_lo, q.ci68_hi, q.ci95_lo, q.ci95_hi
+FROM twin_calibrations k
+JOIN powders p ON p.id = k.powder_id
+JOIN twin_calibration_parameters q ON q.calibration_id = k.id;
+CREATE VIEW twin_calibration_experiments_view AS
+SELECT k.id AS calibration_id, p.name AS powder, k.active, x.experiment_id, x.measured, x.measured_u,
+  x.calibrated, x.calibrated_u, x.residual_z
+FROM twin_calibrations k
+JOIN powders p ON p.id = k.powder_id
+JOIN twin_calibration_experiments x ON x.calibration_id = k.id;
 )sql",
 };
 

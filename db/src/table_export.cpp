@@ -13,7 +13,7 @@
 namespace rigtwin::db {
 
 std::vector<std::string> table_names(Connection& db) {
-  Statement st = db.prepare("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' ORDER BY name");
+  Statement st = db.prepare("SELECT name FROM sqlite_master WHERE type IN ('table', 'view') AND name NOT LIKE 'sqlite_%' ORDER BY name");
   std::vector<std::string> out;
   while (st.step()) out.push_back(st.column_text(0));
   return out;
@@ -24,7 +24,7 @@ void export_table_csv(Connection& db, const std::string& table, std::ostream& ou
   if (std::find(names.begin(), names.end(), table) == names.end()) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("--table", "no table '" + table + "'; the file has: " + list);
+    throw InputError("--table", "no table or view '" + table + "'; the file has: " + list);
   }
   // The name is one of the file's own tables (checked above), quoted as an identifier. The raw
   // statement gives the column names and value types, which Statement does not expose.

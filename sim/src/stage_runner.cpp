@@ -362,6 +362,7 @@ RunReport run_scene(const SceneSpec& s, const RunOptions& opts) {
       rep.files.push_back(opts.out_dir / "particles_final.csv");
     }
   }
+  if (opts.on_finish) opts.on_finish(*sim);
   rep.particles = sim->particles().size();
   rep.steps = sim->step_count() - step_start;
   rep.simulated_time_s = sim->time_s() - (b.restart ? b.restart->time_s : 0.0);

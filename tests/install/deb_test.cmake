@@ -3,8 +3,10 @@
 # it with dpkg -i, runs the installed /usr/bin/rigtwin from an empty folder (`--version`, then
 # `demo`, which must read /usr/share/rigtwin/examples), and removes it again, also when a check
 # failed. Needs root (dpkg); skipped otherwise, and skipped when a rigtwin package is installed
-# already (the test never touches a lab's own install).
-# Usage: cmake -DBUILD=<build dir> -DWORK=<folder> -DCPACK=<cpack> -P deb_test.cmake
+# already (the test never touches a lab's own install). Where the Python module was built
+# (PYTHON, Debian's python3), the installed module is imported by /usr/bin/python3 with no
+# PYTHONPATH (it lands in /usr/lib/python3/dist-packages) and is gone after dpkg -r.
+# Usage: cmake -DBUILD=<build dir> -DWORK=<folder> -DCPACK=<cpack> [-DPYTHON=<python3>] -P deb_test.cmake
 execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(NOT uid STREQUAL "0")
   message(STATUS "SKIPPED: installing a .deb needs root (uid ${uid})")
@@ -58,11 +60,23 @@ if(NOT failure)
     set(failure "the installed demo wrote no report.html")
   endif()
 endif()
+if(NOT failure AND PYTHON)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env --unset=PYTHONPATH /usr/bin/python3 -c
+                          "import rigtwin; db = rigtwin.open_database('lab/rigtwin-demo.db'); print(rigtwin.__file__, len(db.experiments()))"
+                  WORKING_DIRECTORY ${WORK}/empty OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "^/usr/lib/python3/dist-packages/rigtwin")
+    set(failure "the installed Python module did not import from /usr/lib/python3/dist-packages (${rc}): ${out}${err}")
+  endif()
+endif()
 execute_process(COMMAND dpkg -r rigtwin OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   set(failure "${failure}\ndpkg -r rigtwin failed (${rc}): ${out}${err}")
 elseif(EXISTS /usr/bin/rigtwin)
   set(failure "${failure}\n/usr/bin/rigtwin is still there after dpkg -r")
+endif()
+file(GLOB left /usr/lib/python3/dist-packages/rigtwin*.so)
+if(left)
+  set(failure "${failure}\n${left} is still there after dpkg -r")
 endif()
 if(failure)
   message(FATAL_ERROR "${failure}")

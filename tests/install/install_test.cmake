@@ -6,8 +6,12 @@
 #     message names the component and the ones there are;
 #  4. the man pages (where help2man made them);
 #  5. the installed command: --version works without a database; `demo --no-twin` from an empty
-#     folder reads the installed examples, not the source tree's.
-# Usage: cmake -DBUILD=<build dir> -DSOURCE=<source dir> -DWORK=<folder> -DGENERATOR=<gen> -P install_test.cmake
+#     folder reads the installed examples, not the source tree's;
+#  6. where the Python module was built (PYTHON: its interpreter): it is installed under
+#     lib/python3/dist-packages and, imported from there, opens the demo's database and runs the
+#     installed Hertz scene.
+# Usage: cmake -DBUILD=<build dir> -DSOURCE=<source dir> -DWORK=<folder> -DGENERATOR=<gen>
+#        [-DPYTHON=<python3>] -P install_test.cmake
 file(REMOVE_RECURSE ${WORK})
 set(prefix ${WORK}/prefix)
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix}
@@ -80,3 +84,23 @@ if(jerr OR NOT examples STREQUAL "${prefix}/share/rigtwin/examples")
   message(FATAL_ERROR "the installed demo read its examples from '${examples}' (${jerr}), not ${prefix}/share/rigtwin/examples")
 endif()
 message(STATUS "installed demo: examples from ${examples}")
+
+if(PYTHON)
+  file(GLOB module ${prefix}/lib/python3/dist-packages/rigtwin*.so)
+  if(NOT module)
+    message(FATAL_ERROR "the Python module is not installed under lib/python3/dist-packages")
+  endif()
+  set(script "import rigtwin, numpy as np
+db = rigtwin.open_database('${WORK}/empty/lab/rigtwin-demo.db', read_only=True)
+assert len(db.experiments()) > 0
+r = rigtwin.run_scene('${prefix}/share/rigtwin/examples/scenes/hertz_collision.toml')
+assert r['positions_m'].shape == (2, 3)
+print(rigtwin.__file__)")
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/lib/python3/dist-packages
+                          ${PYTHON} -c "${script}" WORKING_DIRECTORY ${WORK}/empty
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "^${prefix}/lib/python3/dist-packages/rigtwin")
+    message(FATAL_ERROR "the installed Python module failed (${rc}): ${out}${err}")
+  endif()
+  message(STATUS "installed Python module: ${out}")
+endif()

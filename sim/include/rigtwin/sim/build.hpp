@@ -102,6 +102,9 @@ struct RunOptions {
   /// Called after every stage check (before the stop criteria), on the calling thread. It may
   /// read the simulation (e.g. measure_bed) but not change it; an exception it throws ends the run.
   std::function<void(const Simulation&, const StageCheck&)> on_check{};
+  /// Called once with the final state, after the last stage and its outputs, on the calling
+  /// thread (the Python module's run_scene copies the particles out here). Read only.
+  std::function<void(const Simulation&)> on_finish{};
 };
 
 struct RunReport {

@@ -4,11 +4,11 @@
 #
 # Not under sanitizers: an extension built with -fsanitize=address or thread cannot be loaded
 # into the stock /usr/bin/python3 (the sanitizer runtime must be the first library of the
-# process), so RIGTWIN_SANITIZE builds (scripts/run-sanitizers.sh, presets asan/tsan) skip the
-# module and its tests.
-if(RIGTWIN_SANITIZE)
-  message(STATUS "rigtwin: Python module skipped: a sanitized extension (RIGTWIN_SANITIZE=${RIGTWIN_SANITIZE}) "
-                 "cannot load into the stock python3")
+# process), so RIGTWIN_SANITIZE builds (scripts/run-sanitizers.sh, presets asan/tsan) and the
+# fuzzing build (RIGTWIN_FUZZ: ASan everywhere) skip the module and its tests.
+if(RIGTWIN_SANITIZE OR RIGTWIN_FUZZ)
+  message(STATUS "rigtwin: Python module skipped: a sanitized extension (RIGTWIN_SANITIZE=${RIGTWIN_SANITIZE}, "
+                 "RIGTWIN_FUZZ=${RIGTWIN_FUZZ}) cannot load into the stock python3")
   return()
 endif()
 

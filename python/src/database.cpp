@@ -4,6 +4,9 @@
 
 #include <sqlite3.h>
 
+#include <utility>
+#include <vector>
+
 #include "convert.hpp"
 #include "rigtwin/db/experiments.hpp"
 #include "rigtwin/db/schema.hpp"
@@ -25,18 +28,19 @@ db::Connection open_for_reading(const std::string& path, bool read_only) {
 
 const char* const cAxisNames[3] = {"x", "y", "z"};
 
-// One phase's columns, named as experiments_view names them (docs/schema.md); None when the
-// phase was not measured.
+// One phase's columns, named as experiments_view names them (docs/schema.md); None (and no
+// heights) when the phase was not measured.
 void put_phase(py::dict& d, const db::Experiment& e, const std::string& phase) {
   const db::PhaseDensity* p = nullptr;
   for (const auto& ph : e.phases)
     if (ph.phase == phase) p = &ph;
-  const auto put = [&](const std::string& key, double v) { d[py::str(key)] = p ? py::cast(v) : py::object(py::none()); };
-  put("packing_density_" + phase, p ? p->density.packing_density : 0.0);
-  put("packing_density_" + phase + "_u", p ? p->density.standard_uncertainty : 0.0);
-  put("bulk_density_" + phase + "_kg_m3", p ? p->density.bulk_density_kg_m3 : 0.0);
-  put("mean_height_" + phase + "_m", p ? p->density.mean_height_m : 0.0);
-  put("height_std_" + phase + "_m", p ? p->density.height_std_m : 0.0);
+  const std::pair<std::string, double> columns[] = {
+      {"packing_density_" + phase, p ? p->density.packing_density : 0.0},
+      {"packing_density_" + phase + "_u", p ? p->density.standard_uncertainty : 0.0},
+      {"bulk_density_" + phase + "_kg_m3", p ? p->density.bulk_density_kg_m3 : 0.0},
+      {"mean_height_" + phase + "_m", p ? p->density.mean_height_m : 0.0},
+      {"height_std_" + phase + "_m", p ? p->density.height_std_m : 0.0}};
+  for (const auto& [key, value] : columns) d[py::str(key)] = p ? py::cast(value) : py::object(py::none());
   d[py::str("heights_" + phase + "_m")] = to_numpy(p ? p->heights_m : std::vector<double>{});
 }
 

@@ -1,6 +1,7 @@
 // rigtwin.run_scene(scene, ...): a scene run by the embedded DEM core (sim::run_scene, as
 // `rigtwin sim run` runs it), returning the final particles as numpy arrays. The GIL is released
-// while the engine runs (its OpenMP threads never touch Python), so other Python threads go on.
+// while the engine runs (its OpenMP threads never touch Python), so other Python threads go on;
+// it is taken back briefly at each stage check, so Ctrl-C stops a long run.
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
@@ -100,6 +101,13 @@ py::dict run(const py::object& scene, int threads, const std::optional<fs::path>
   if (out_dir) opts.out_dir = *out_dir;
   FinalParticles final_state;
   opts.on_finish = [&final_state](const sim::Simulation& s) { final_state = copy_final(s.particles()); };
+  // Ctrl-C (or any Python signal handler that raises) ends a long run at its next stage check:
+  // the GIL is taken for a moment to run the handlers, and the exception they raise ends
+  // run_scene (an exception from on_check ends the run, build.hpp) and reaches the caller.
+  opts.on_check = [](const sim::Simulation&, const sim::StageCheck&) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  };
   sim::RunReport report;
   {
     py::gil_scoped_release release;
@@ -135,7 +143,7 @@ scene: a path (str or os.PathLike) of a scene file, or the TOML text itself (a s
 newline; its relative paths resolve against base_dir, default the current folder).
 threads: OpenMP threads (0: the scene's engine.threads). out_dir: where to write the scene's
 outputs (series.csv, VTK, dump, checkpoints); None: no files. The GIL is released while the
-engine runs. A bad scene raises rigtwin.InputError (a ValueError) naming file:line and the key;
+engine runs; Ctrl-C (KeyboardInterrupt) ends it at the next stage check. A bad scene raises rigtwin.InputError (a ValueError) naming file:line and the key;
 an unstable run raises rigtwin.InstabilityError.)doc");
 }
 

@@ -7,6 +7,7 @@ import json
 import math
 import os
 import pathlib
+import signal
 import sqlite3
 import struct
 import subprocess
@@ -246,6 +247,16 @@ class RunScene(unittest.TestCase):
         # about once a millisecond of the run.
         self.assertGreater(r["report"]["wall_time_s"], 0.02)
         self.assertGreater(during, 5)
+
+    def test_ctrl_c_ends_a_long_run(self):
+        long_settle = SETTLE.replace("max_time_s = 0.01", "max_time_s = 100.0")
+        timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+        start = time.monotonic()
+        timer.start()
+        with self.assertRaises(KeyboardInterrupt):
+            rigtwin.run_scene(long_settle)  # about 2 h of wall time if not interrupted
+        timer.join()
+        self.assertLess(time.monotonic() - start, 30.0)
 
     def test_a_bad_scene_is_a_value_error_naming_the_key(self):
         with self.assertRaises(ValueError) as c:

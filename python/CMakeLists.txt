@@ -30,7 +30,8 @@ endif()
 # The module is a shared object: the static libraries it links are compiled position-independent.
 # -fno-semantic-interposition keeps GCC inlining and calling their functions directly as it does
 # without -fPIC (no symbol of ours is meant to be interposed), so the DEM core runs as fast in the
-# command as before.
+# command as before: sim_engine_bench BM_SettledBed/10000/1, interleaved, 2 cores, 2026-12-22:
+# 416, 405, 420 ms without, 414, 417, 418 ms with.
 foreach(lib rigtwin_model rigtwin_sim rigtwin_db)
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${lib} PRIVATE -fno-semantic-interposition)

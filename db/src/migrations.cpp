@@ -16,7 +16,6 @@ namespace {
 
 // Migration i (0-based) takes user_version i to i + 1. Append only: never edit a released step.
 constexpr std::array<std::string_view, 11> cMigrations = {
-constexpr std::array<std::string_view, 9> cMigrations = {
     // 0 -> 1: the experiment store (issue 2).
     R"sql(
 CREATE TABLE rigs (

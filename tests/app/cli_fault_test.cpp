@@ -356,23 +356,29 @@ TEST(Faults, ASensorFloodingFasterThanTheDatabaseIsHeldBackAndReportedNeverDropp
   const auto dbfile = dir.path / "rig.db";
   const auto err = dir.path / "err.txt";
   const auto out = dir.path / "out.txt";
-  // 1 MHz in real time on three channels: far more than SQLite takes on this machine, through a
-  // 1 MiB queue.
-  const pid_t rec = spawn_rigtwin({"daq", "record", "--source", "virtual:?table=top&rate_hz=1000000&duration_s=0.4&speed=1",
+  // 1 MHz in real time on three channels through a 1 MiB queue: about what SQLite takes on this
+  // machine when idle (the queue's high water was 0.96 MiB of 1 without a stall), so to make the
+  // database the slower side on any machine another process also holds its write lock for
+  // 300 ms mid-run, as a reader's long transaction would.
+  const pid_t rec = spawn_rigtwin({"daq", "record", "--source", "virtual:?table=top&rate_hz=1000000&duration_s=1&speed=1",
                                    "--db", dbfile.string(), "--queue-mb", "1", "--json"},
                                   {}, out.string(), err.string());
+  ASSERT_TRUE(wait_for_rows(dbfile, 50000));
+  const pid_t holder = hold_write_lock(dbfile, 300ms);
+  ASSERT_GT(holder, 0);
+  EXPECT_EQ(wait_exit(holder), 0);
   ASSERT_EQ(wait_exit(rec), 0) << slurp_file(err);
   const auto j = json::parse(slurp_file(out));
-  EXPECT_EQ(j["samples"], 400000);
+  EXPECT_EQ(j["samples"], 1000000);
   EXPECT_GE(j["backpressure_events"].get<int>(), 1);
   EXPECT_GT(j["read_paused_s"].get<double>(), 0.0);
   EXPECT_LE(j["queue_high_water_bytes"].get<double>(), 2.0 * (1 << 20));  // bounded (+ one batch)
   const auto runs = runs_of(dbfile);
   ASSERT_EQ(runs.size(), 1u);
-  EXPECT_EQ(runs[0].tick_count, 400000u);  // every sample, none dropped
+  EXPECT_EQ(runs[0].tick_count, 1000000u);  // every sample, none dropped
   EXPECT_TRUE(has_event(dbfile, runs[0].run_id, "backpressure", "write queue full"));
   EXPECT_NE(slurp_file(err).find("backpressure"), std::string::npos);
-  std::printf("[ figures  ] flood: 400000 samples at 1 MHz, %d backpressure events, reading paused %.2f s, all kept\n",
+  std::printf("[ figures  ] flood: 1000000 samples at 1 MHz, %d backpressure events, reading paused %.2f s, all kept\n",
               j["backpressure_events"].get<int>(), j["read_paused_s"].get<double>());
 }
 

@@ -50,8 +50,17 @@ std::string id_list(const std::vector<std::int64_t>& ids) {
 void write_template(const EditArgs& a) {
   if (a.heights_per_phase < 1 || a.heights_per_phase > 100)
     throw InputError("--heights-per-phase", "expected 1 to 100 readings, got " + std::to_string(a.heights_per_phase));
+  int heights = a.heights_per_phase;
+  if (!a.rig.empty()) {  // the rig's own protocol: as many height columns as it asks for
+    with_db_errors([&] {
+      auto conn = open_db_for_read(a.db);
+      const auto rig = db::find_rig(conn, a.rig);
+      if (!rig) throw InputError("--rig", "no rig '" + a.rig + "' (see `rigtwin rig list`)");
+      heights = rig->protocol_height_count;
+    });
+  }
   if (a.out.empty() || a.out == "-") {
-    db::write_import_template(std::cout, a.heights_per_phase);
+    db::write_import_template(std::cout, heights);
     return;
   }
   if (std::filesystem::exists(a.out) && !a.force)
@@ -60,7 +69,7 @@ void write_template(const EditArgs& a) {
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw InputError("--out", "cannot write '" + a.out + "'");
-    db::write_import_template(f, a.heights_per_phase);
+    db::write_import_template(f, heights);
     f.close();
     if (!f) {
       std::remove(tmp.c_str());
@@ -80,6 +89,9 @@ void run_import(const EditArgs& a) {
     write_template(a);
     return;
   }
+  if (!a.out.empty() || !a.rig.empty() || a.force)
+    throw InputError(!a.out.empty() ? "--out" : (!a.rig.empty() ? "--rig" : "--force"),
+                     "only with --template (an import writes to --db; the sheet's rows name their rig)");
   if (a.file.empty()) throw InputError("FILE", "required: the sheet to import (CSV; `--template` writes an empty one)");
   std::ifstream f(a.file, std::ios::binary);
   if (!f) throw InputError("FILE", "cannot read '" + a.file + "'");
@@ -305,6 +317,7 @@ void add_experiment_edit_subcommands(CLI::App& cmd) {
   imp->add_flag("--template", a->template_sheet, "write an empty sheet with every column described, then stop");
   imp->add_option("--heights-per-phase", a->heights_per_phase, "with --template: bed height readings per phase")
       ->capture_default_str();
+  imp->add_option("--rig", a->rig, "with --template: as many height columns as this rig's protocol asks (--db)");
   imp->add_option("--out", a->out, "with --template: the file to write (default: stdout)");
   imp->add_flag("--force", a->force, "with --template --out: replace an existing file");
   imp->add_flag("--json", a->json, "print the rows (or the problems) as JSON");

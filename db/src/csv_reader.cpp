@@ -33,6 +33,33 @@ char detect_delimiter(std::string_view line) {
   return ',';
 }
 
+/// Whether `s` is well-formed UTF-8 (RFC 3629: no overlongs, no surrogates, <= U+10FFFF).
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;
+    if (c < 0x80) n = 0;
+    else if (c >= 0xC2 && c <= 0xDF) n = 1;
+    else if (c == 0xE0) n = 2, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC) n = 2;
+    else if (c == 0xED) n = 2, hi = 0x9F;
+    else if (c >= 0xEE && c <= 0xEF) n = 2;
+    else if (c == 0xF0) n = 3, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3) n = 3;
+    else if (c == 0xF4) n = 3, hi = 0x8F;
+    else return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size()) return false;
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool CsvRecord::blank() const {
@@ -46,6 +73,11 @@ bool CsvReader::read_line(std::string& line) {
   ++mLine;
   if (mLine == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);  // Excel's UTF-8 BOM
   if (!line.empty() && line.back() == '\r') line.pop_back();
+  // Excel's plain "CSV" is the Windows code page: a note with "°" or "µ" would be stored as
+  // bytes no other program reads back. Said once, with the line, instead.
+  if (!valid_utf8(line))
+    throw InputError(mFile + ":" + std::to_string(mLine),
+                     "not UTF-8 text (save the sheet as \"CSV UTF-8\", or convert it: iconv -f cp1252 -t utf-8)");
   return true;
 }
 

@@ -210,3 +210,29 @@ TEST(CliExperimentImport, EditAndDeleteAreAuditedAndADeleteThatATwinUsesNeedsCas
   ASSERT_EQ(re.exit_code, 0) << shown(re);
   EXPECT_EQ(lab.count("experiments"), 0);
 }
+
+TEST(CliExperimentImport, TheTemplateOfARigHasItsProtocolsHeightsAndItsSheetImports) {
+  ImportLab lab;
+  const auto rig = run_cli({"rig", "add", "--db", lab.db, "--name", "six", "--heights-per-phase", "6"});
+  ASSERT_EQ(rig.exit_code, 0) << shown(rig);
+  const auto t = run_cli({"experiment", "import", "--template", "--db", lab.db, "--rig", "six"});
+  ASSERT_EQ(t.exit_code, 0) << shown(t);
+  const std::string header = template_header(t.out);
+  EXPECT_NE(header.find("height_after_6_mm"), std::string::npos) << header;
+  EXPECT_EQ(header.find("height_before_7_mm"), std::string::npos) << header;
+  std::string row = filled_row(header, "500", "52", "46", "six readings");
+  row.replace(row.find("cyl50,") + 6, 0, "six");  // the rig column follows the container's
+  const auto imp = run_cli({"experiment", "import", "--db", lab.db, lab.write("six.csv", header + "\n" + row), "--json"});
+  ASSERT_EQ(imp.exit_code, 0) << shown(imp);
+  const auto id = nlohmann::json::parse(imp.out)["rows"][0]["experiment_id"].get<int>();
+  const auto e = nlohmann::json::parse(run_cli({"experiment", "show", std::to_string(id), "--db", lab.db, "--json"}).out);
+  EXPECT_EQ(e["rig"], "six");
+  EXPECT_EQ(e["phases"][0]["heights_mm"].size(), 6u);
+  // Its flags belong to --template only; an unknown rig is named.
+  const auto stray = run_cli({"experiment", "import", "--db", lab.db, (lab.dir.path / "six.csv").string(), "--out", "x.csv"});
+  EXPECT_EQ(stray.exit_code, 2);
+  EXPECT_NE(stray.err.find("--out: only with --template"), std::string::npos) << stray.err;
+  const auto unknown = run_cli({"experiment", "import", "--template", "--db", lab.db, "--rig", "seven"});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--rig: no rig 'seven'"), std::string::npos) << unknown.err;
+}

@@ -165,7 +165,7 @@ TEST(ExperimentImport, DryRunChecksEverythingAndStoresNothing) {
 
 TEST(ExperimentImport, ExcelQuirksBomCrlfSemicolonsDecimalCommasAndLineBreaksInNotes) {
   SheetLab lab;
-  std::string r1 = sheet_row("500", 52.0, 46.0, "\"two\nlines; \"\"quoted\"\"\"");
+  std::string r1 = sheet_row("500", 52.0, 46.0, "\"two\nlines; \"\"quoted\"\" at 80 \xC2\xB0" "C, 30 \xC2\xB5m\"");
   std::string sheet = "\xEF\xBB\xBF# exported from the lab's workbook\n" + sheet_header(';') + r1;
   // To ';' with decimal commas, CRLF line ends.
   std::string out;
@@ -181,7 +181,7 @@ TEST(ExperimentImport, ExcelQuirksBomCrlfSemicolonsDecimalCommasAndLineBreaksInN
   ASSERT_TRUE(r.problems.empty()) << r.problems.front().column << ": " << r.problems.front().message;
   ASSERT_EQ(r.rows.size(), 1u);
   const Experiment e = get_experiment(lab.db, r.rows[0].experiment_id);
-  EXPECT_EQ(e.note, "two\nlines; \"quoted\"");
+  EXPECT_EQ(e.note, "two\nlines; \"quoted\" at 80 \xC2\xB0" "C, 30 \xC2\xB5m");
   EXPECT_NEAR(e.phases[0].heights_m[1], 0.0521, 1e-12);
   EXPECT_EQ(e.operator_name, "A, Tester");  // the '.' became a decimal comma too: text is kept as written
 }
@@ -203,6 +203,10 @@ TEST(ExperimentImport, HeaderProblemsNameTheFileLineAndColumn) {
   expect_error("powder,container,mass_g,height_before_1_mm,mass_g\n", "appears twice");
   expect_error("powder,container,mass_g,height_before_1_mm,height_before_3_mm\n", "height_before_2_mm");
   expect_error(sheet_header() + "316L-30,cyl50,\"500\n", "lab.csv:2: unterminated");
+  // Excel's plain "CSV" on Windows: cp1252, where "°" is the single byte 0xB0.
+  expect_error(sheet_header() + sheet_row("500", 52.0, 46.0, "dried at 80 \xB0" "C"), "lab.csv:2: not UTF-8");
+  expect_error(sheet_header() + sheet_row("500", 52.0, 46.0, "overlong \xC0\xAF"), "lab.csv:2: not UTF-8");
+  expect_error(sheet_header() + sheet_row("500", 52.0, 46.0, "cut \xE2\x82"), "lab.csv:2: not UTF-8");
   EXPECT_EQ(lab.count("experiments"), 0);
 }
 

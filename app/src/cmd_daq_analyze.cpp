@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "daq_analyze_input.hpp"
 #include "db_cli.hpp"
+#include "rigtwin/daq/acceleration.hpp"
 #include "rigtwin/daq/channel.hpp"
 #include "rigtwin/daq/vibration_estimate.hpp"
 #include "rigtwin/db/experiments.hpp"
@@ -34,7 +35,10 @@ struct AnalyzeArgs {
 
 struct ChannelResult {
   std::string channel;
-  std::optional<daq::VibrationEstimate> estimate;
+  daq::Quantity quantity = daq::Quantity::displacement;
+  std::optional<daq::VibrationEstimate> estimate;  ///< displacement (from acceleration: daq/acceleration.hpp)
+  std::optional<daq::SineFitResult> acceleration;   ///< an accelerometer's own fit (m/s^2 in the _m fields)
+  std::optional<daq::ChannelSummary> summary;       ///< temperature, humidity
   std::optional<daq::MotorComparison> motor;
   std::optional<daq::AmplitudeComparison> amplitude;
   std::vector<daq::TrackedEstimate> track;
@@ -42,6 +46,16 @@ struct ChannelResult {
 };
 
 constexpr double kMm = 1e3;  // m -> mm at the boundary
+
+std::string quantity_name(daq::Quantity q) {
+  switch (q) {
+    case daq::Quantity::displacement: return "displacement";
+    case daq::Quantity::acceleration: return "acceleration";
+    case daq::Quantity::temperature: return "temperature";
+    case daq::Quantity::humidity: return "humidity";
+  }
+  return "";
+}
 
 nlohmann::json fit_json(const daq::SineFitResult& f) {
   return {{"amplitude_mm", f.amplitude_m * kMm},   {"amplitude_u_mm", f.amplitude_u_m * kMm},
@@ -57,15 +71,36 @@ nlohmann::json fit_json(const daq::SineFitResult& f) {
 }
 
 nlohmann::json channel_json(const ChannelResult& r) {
-  nlohmann::json j = {{"channel", r.channel}};
+  nlohmann::json j = {{"channel", r.channel}, {"quantity", quantity_name(r.quantity)}};
+  if (r.summary) {
+    // Stored units: degC for temperature, a fraction for humidity (reported in percent here).
+    const double k = r.quantity == daq::Quantity::humidity ? 100.0 : 1.0;
+    const std::string u = r.quantity == daq::Quantity::humidity ? "_percent" : "_c";
+    j["mean" + u] = r.summary->mean * k;
+    j["sd" + u] = r.summary->sd * k;
+    j["min" + u] = r.summary->min * k;
+    j["max" + u] = r.summary->max * k;
+    j["samples_used"] = r.summary->samples;
+    j["samples_missing"] = r.summary->missing;
+    return j;
+  }
   if (!r.estimate) {
     j["error"] = r.error;
     return j;
   }
   j.update(fit_json(r.estimate->fit));
   const daq::SteadyWindow& w = r.estimate->window;
-  j["steady_window"] = {{"found", w.found}, {"start_s", w.start_s}, {"end_s", w.end_s},
-                        {"plateau_amplitude_mm", w.plateau_amplitude * kMm}, {"reason", w.reason}};
+  j["steady_window"] = {{"found", w.found}, {"start_s", w.start_s}, {"end_s", w.end_s}, {"reason", w.reason}};
+  if (r.acceleration) {
+    const auto& f = *r.acceleration;
+    j["from_acceleration"] = true;
+    j["acceleration"] = {{"amplitude_m_s2", f.amplitude_m},  {"amplitude_u_m_s2", f.amplitude_u_m},
+                         {"phase_rad", f.phase_rad},         {"offset_m_s2", f.offset_m},
+                         {"residual_rms_m_s2", f.residual_rms_m}};
+    j["steady_window"]["plateau_amplitude_m_s2"] = w.plateau_amplitude;
+  } else {
+    j["steady_window"]["plateau_amplitude_mm"] = w.plateau_amplitude * kMm;
+  }
   if (r.motor) {
     const auto& m = *r.motor;
     j["motor"] = {{"inverter_frequency_hz", m.inverter_frequency_hz},
@@ -104,6 +139,14 @@ void print_text(const AnalysisInput& in, const std::vector<ChannelResult>& resul
   std::cout << fmt::format("{:<9} {:>22} {:>24} {:>19} {:>22} {:>11} {:>19}  {}\n", "channel", "amplitude_mm",
                            "frequency_hz", "phase_rad", "offset_mm", "resid_mm", "steady_window_s", "method");
   for (const auto& r : results) {
+    if (r.summary) {
+      const bool rh = r.quantity == daq::Quantity::humidity;
+      const double k = rh ? 100.0 : 1.0;
+      std::cout << fmt::format("{:<9} mean {:.4f} {} (sd {:.2g}, {:.4f} .. {:.4f}; {} samples)\n", r.channel,
+                               r.summary->mean * k, rh ? "% RH" : "degC", r.summary->sd * k, r.summary->min * k,
+                               r.summary->max * k, r.summary->samples);
+      continue;
+    }
     if (!r.estimate) {
       std::cout << fmt::format("{:<9} error: {}\n", r.channel, r.error);
       continue;
@@ -116,6 +159,10 @@ void print_text(const AnalysisInput& in, const std::vector<ChannelResult>& resul
                              f.phase_rad, f.phase_u_rad, f.offset_m * kMm, f.offset_u_m * kMm,
                              f.residual_rms_m * kMm, w.start_s, w.end_s, w.found ? " " : "*",
                              daq::to_string(f.method), f.low_confidence ? " (LOW CONFIDENCE)" : "");
+    if (r.acceleration)
+      std::cout << fmt::format("          from acceleration {:.6g} ± {:.2g} m/s^2 (A = a / (2 pi f)^2; bias {:+.3g} m/s^2 "
+                               "not integrated)\n",
+                               r.acceleration->amplitude_m, r.acceleration->amplitude_u_m, r.acceleration->offset_m);
     if (r.motor) {
       const auto& m = *r.motor;
       std::cout << fmt::format("          motor: inverter {:.3f} Hz -> predicted {:.4f} Hz, measured - predicted "
@@ -227,6 +274,13 @@ void run_analyze(const AnalyzeArgs& a) {
     ChannelResult r;
     r.channel = in.channels[c];
     const std::vector<double>& y = in.values_m[c];
+    const auto kind = daq::parse_channel(r.channel);
+    r.quantity = kind ? kind->quantity : daq::Quantity::displacement;
+    if (kind && !kind->vibrates()) {  // temperature, humidity: summarised, not fitted
+      r.summary = daq::summarize_channel(y);
+      results.push_back(std::move(r));
+      continue;
+    }
     try {
       if (known_f) {
         daq::VibrationEstimate e;
@@ -245,6 +299,10 @@ void run_analyze(const AnalyzeArgs& a) {
       } else {
         r.estimate = daq::estimate_vibration(in.t_s, y, opt);
       }
+      if (r.quantity == daq::Quantity::acceleration) {
+        r.acceleration = r.estimate->fit;
+        r.estimate->fit = daq::displacement_from_acceleration(r.estimate->fit);
+      }
       const auto ch = daq::parse_channel(r.channel);
       const AxisContext& ctx = axis_ctx[static_cast<std::size_t>(ch->axis)];
       if (!inverter.empty()) {
@@ -261,7 +319,12 @@ void run_analyze(const AnalyzeArgs& a) {
           spdlog::warn("{}: no amplitude comparison: {}", r.channel, err.what());
         }
       }
-      if (window_s) r.track = daq::track_vibration(in.t_s, y, *window_s, opt.fit);
+      if (window_s) {
+        r.track = daq::track_vibration(in.t_s, y, *window_s, opt.fit);
+        if (r.acceleration)
+          for (auto& e : r.track)
+            if (e.ok) e.fit = daq::displacement_from_acceleration(e.fit);
+      }
       if (r.estimate->fit.low_confidence) {
         spdlog::warn("{}: low-confidence fit ({:.2f} cycles, {})", r.channel, r.estimate->fit.cycles,
                      r.estimate->fit.converged ? "converged" : "not converged");
@@ -284,7 +347,8 @@ void run_analyze(const AnalyzeArgs& a) {
   } else {
     print_text(in, results);
   }
-  if (std::none_of(results.begin(), results.end(), [](const ChannelResult& r) { return r.estimate.has_value(); })) {
+  if (std::none_of(results.begin(), results.end(),
+                   [](const ChannelResult& r) { return r.estimate.has_value() || r.summary.has_value(); })) {
     throw InputError("--channels", "no channel could be analysed: " + results.front().error);
   }
 }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <cmath>
 #include <memory>
 
 #include "cli_util.hpp"
@@ -21,7 +22,7 @@ namespace {
 
 struct SensorArgs {
   std::string db = cDefaultDbFile;
-  std::string rig, channel, model, serial, gain, offset_mm, unit, calibrated_on, note;
+  std::string rig, channel, model, serial, gain, offset_mm, offset, unit, calibrated_on, note;
   bool json = false;
 };
 
@@ -30,26 +31,38 @@ const FlagNames cSensorFlags = {{"rig", "--rig"},     {"channel", "--channel"}, 
                                 {"unit", "--unit"},   {"calibrated_on", "--calibrated-on"}};
 
 /// Every channel is a displacement in mm today (docs/daq-format.md): its record's unit must say so.
-void check_channel_and_unit(const std::string& channel, const std::string& unit) {
+/// The channel's kind, checked against the unit given: each kind's values come in its log unit
+/// (docs/daq-format.md): mm (displacement), m_s2 (acceleration, also "m/s^2"), c (temperature,
+/// also "degC"), percent (humidity, also "%").
+daq::Channel check_channel_and_unit(const std::string& channel, const std::string& unit) {
   if (channel.empty()) throw InputError("--channel", "required: the channel the sensor feeds, e.g. top.x");
-  if (!daq::parse_channel(channel)) {
-    throw InputError("--channel", fmt::format("expected a channel TABLE.AXIS (top|middle|bottom).(x|y|z), e.g. top.x; "
-                                              "got '{}'", channel));
+  const auto ch = daq::parse_channel(channel);
+  if (!ch) {
+    throw InputError("--channel", fmt::format("expected TABLE.AXIS (displacement, e.g. top.x), TABLE.AXIS.accel, "
+                                              "TABLE.temperature or TABLE.humidity; got '{}'", channel));
   }
-  if (unit.empty()) throw InputError("--unit", "required: the unit of the channel's values (mm for a displacement)");
-  if (unit != "mm") {
-    throw InputError("--unit", fmt::format("channel {} is a displacement channel in mm (docs/daq-format.md); got unit "
-                                           "'{}'", channel, unit));
+  const std::string expected(model::log_unit_suffix(ch->quantity));
+  if (unit.empty())
+    throw InputError("--unit", fmt::format("required: the unit of the channel's values ({} for {})", expected, channel));
+  const std::string u = unit == "m/s^2" || unit == "m/s2" ? "m_s2" : unit == "degC" ? "c" : unit == "%" ? "percent" : unit;
+  if (u != expected) {
+    throw InputError("--unit", fmt::format("channel {} is read in {} (docs/daq-format.md); got unit '{}'", channel,
+                                           expected, unit));
   }
+  return *ch;
 }
 
 void run_add(const SensorArgs& a) {
   if (a.rig.empty()) throw InputError("--rig", "required: the rig the sensor is mounted on (see `rigtwin rig list`)");
-  check_channel_and_unit(a.channel, a.unit);
+  const daq::Channel ch = check_channel_and_unit(a.channel, a.unit);
   if (a.model.empty()) throw InputError("--model", "required: the sensor's model");
   if (a.serial.empty()) throw InputError("--serial", "required: the sensor's serial number");
   if (a.gain.empty()) throw InputError("--gain", "required: the dimensionless gain (calibrated = gain * raw + offset)");
-  if (a.offset_mm.empty()) throw InputError("--offset-mm", "required: the offset added after the gain (mm)");
+  if (!a.offset_mm.empty() && !a.offset.empty()) throw InputError("--offset", "give --offset or --offset-mm, not both");
+  if (!a.offset_mm.empty() && ch.quantity != daq::Quantity::displacement)
+    throw InputError("--offset-mm", "only for a displacement channel; give --offset in the channel's unit (--unit)");
+  if (a.offset_mm.empty() && a.offset.empty())
+    throw InputError("--offset-mm", "required: the offset added after the gain (--offset-mm, or --offset in --unit)");
   if (a.calibrated_on.empty()) throw InputError("--calibrated-on", "required: the calibration date YYYY-MM-DD");
   db::SensorRecordInput in;
   in.rig = a.rig;
@@ -57,7 +70,9 @@ void run_add(const SensorArgs& a) {
   in.model = a.model;
   in.serial = a.serial;
   in.gain = parse_number(a.gain, "--gain");
-  in.offset_m = parse_number(a.offset_mm, "--offset-mm") * 1e-3;
+  // Stored in the channel's SI unit (m, m/s^2, degC, fraction), whatever the flag's unit.
+  in.offset_m = a.offset_mm.empty() ? parse_number(a.offset, "--offset") * std::pow(10.0, ch.log_unit_exponent())
+                                    : parse_number(a.offset_mm, "--offset-mm") * 1e-3;
   in.unit = a.unit;
   in.calibrated_on = a.calibrated_on;
   in.note = a.note;
@@ -112,7 +127,8 @@ void add_sensor_command(CLI::App& root) {
   add->add_option("--model", a->model, "sensor model");
   add->add_option("--serial", a->serial, "serial number");
   add->add_option("--gain", a->gain, "dimensionless gain: calibrated = gain * raw + offset");
-  add->add_option("--offset-mm", a->offset_mm, "offset added after the gain (mm)");
+  add->add_option("--offset-mm", a->offset_mm, "offset added after the gain (mm; a displacement channel)");
+  add->add_option("--offset", a->offset, "offset added after the gain, in the channel's unit (--unit): any kind");
   add->add_option("--unit", a->unit, "unit of the channel's values: mm (displacement)");
   add->add_option("--calibrated-on", a->calibrated_on, "calibration date YYYY-MM-DD");
   add->add_option("--note", a->note, "free text");

@@ -146,8 +146,10 @@ void LogLineParser::parse_header(std::string_view inLine) {
     const std::string_view name = trim(fields[i]);
     const auto channel = parse_csv_column(name);
     if (!channel) {
-      throw InputError(where(), fmt::format("column {}: unknown column '{}' (expected <table>.<axis>_mm with "
-                                            "table top|middle|bottom and axis x|y|z, e.g. top.x_mm)",
+      throw InputError(where(), fmt::format("column {}: unknown column '{}' (expected <table>.<axis>_mm, "
+                                            "<table>.<axis>.accel_m_s2, <table>.temperature_c or "
+                                            "<table>.humidity_percent with table top|middle|bottom and axis "
+                                            "x|y|z, e.g. top.x_mm)",
                                             i + 1, name));
     }
     for (const auto& c : channels) {
@@ -203,7 +205,8 @@ void LogLineParser::parse_row(std::string_view inLine, ReadBatch& out) {
       mRow[c] = std::numeric_limits<double>::quiet_NaN();  // a missing reading
       continue;
     }
-    const auto v = parse_decimal_in_unit(text, -3);  // mm -> m, exactly (decimal_unit.hpp)
+    // The column's unit -> SI (mm -> m, percent -> fraction), exactly (decimal_unit.hpp)
+    const auto v = parse_decimal_in_unit(text, mChannels[c].log_unit_exponent());
     if (!v) {
       reject(fmt::format("{}: not a number: '{}'", mChannels[c].csv_column(), text));
       return;

@@ -73,8 +73,9 @@ void LogWriter::write_row(std::int64_t inTick, const double* inValues_m) {
   mLine += format_time(inTick, mResolution_s);
   for (std::size_t c = 0; c < mChannels.size(); ++c) {
     mLine += ',';
-    // m -> mm as the shortest text the parser reads back to the same bits (NaN: empty field)
-    append_decimal_in_unit(mLine, inValues_m[c], -3);
+    // SI -> the column's unit (m -> mm, fraction -> percent) as the shortest text the parser reads
+    // back to the same bits (NaN: empty field)
+    append_decimal_in_unit(mLine, inValues_m[c], mChannels[c].log_unit_exponent());
   }
   mLine += '\n';
   mOut << mLine;

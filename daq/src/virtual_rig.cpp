@@ -41,6 +41,9 @@ VirtualRig::VirtualRig(VirtualRigConfig inConfig)
           fmt::format("ramps ({} s up, {} s down) must be >= 0 and fit in duration_s = {} s", c.ramp_up_s, c.ramp_down_s,
                       c.duration_s));
   require(c.noise_m >= 0 && std::isfinite(c.noise_m), "noise_mm", "must be >= 0");
+  require(c.accel_noise_m_s2 >= 0 && std::isfinite(c.accel_noise_m_s2), "accel_noise_m_s2", "must be >= 0");
+  require(std::isfinite(c.temperature_c) && c.temperature_c > -273.15, "temperature_c", "must be above absolute zero");
+  require(c.humidity >= 0 && c.humidity <= 1, "humidity_percent", "must be within 0..100");
   require(c.harmonic2 >= 0 && std::isfinite(c.harmonic2), "h2", fmt::format("must be >= 0, got {}", c.harmonic2));
   require(std::isfinite(c.harmonic2_phase_rad), "h2_phase_rad", "must be finite");
   require(c.resolution_m >= 0 && std::isfinite(c.resolution_m), "resolution_mm", "must be >= 0");
@@ -97,6 +100,16 @@ double VirtualRig::phase_integral_rad(int inAxis, double inT_s) const noexcept {
   return cTwoPi * mFrequency_hz[static_cast<std::size_t>(inAxis)] * integral;
 }
 
+double VirtualRig::frequency_factor(double inT_s) const noexcept {
+  // d/dt of phase_integral_rad / (2 pi f): the instantaneous frequency's share of f.
+  const double up = mConfig.ramp_up_s;
+  const double down = mConfig.ramp_down_s;
+  const double down_start = mConfig.duration_s - down;
+  if (up > 0 && inT_s < up) return inT_s / up;
+  if (down > 0 && inT_s > down_start) return std::max(0.0, 1.0 - (inT_s - down_start) / down);
+  return 1.0;
+}
+
 double VirtualRig::envelope(double inT_s) const noexcept {
   double r = 1.0;
   if (mConfig.ramp_up_s > 0 && inT_s < mConfig.ramp_up_s) r = inT_s / mConfig.ramp_up_s;
@@ -126,11 +139,15 @@ bool VirtualRig::generate(std::size_t inMaxRows, ReadBatch& out) {
     const std::int64_t tick = tick_of(mNext);
     const double t = static_cast<double>(tick) * c.tick_resolution_s;
     const double env = envelope(t);
-    std::array<double, 3> sine{};
+    std::array<double, 3> sine{}, accel_sine{};  // accel_sine: the harmonic weighted by its (2 w)^2 / w^2
     for (int a = 0; a < 3; ++a) {
       const double phase = phase_integral_rad(a, t) + c.phase_rad[static_cast<std::size_t>(a)];
-      sine[static_cast<std::size_t>(a)] = std::sin(phase);
-      if (c.harmonic2 != 0.0) sine[static_cast<std::size_t>(a)] += c.harmonic2 * std::sin(2.0 * phase + c.harmonic2_phase_rad);
+      sine[static_cast<std::size_t>(a)] = accel_sine[static_cast<std::size_t>(a)] = std::sin(phase);
+      if (c.harmonic2 != 0.0) {
+        const double h = c.harmonic2 * std::sin(2.0 * phase + c.harmonic2_phase_rad);
+        sine[static_cast<std::size_t>(a)] += h;
+        accel_sine[static_cast<std::size_t>(a)] += 4.0 * h;
+      }
     }
     if (dropout_p > 0) {
       const double u = static_cast<double>(mDropouts() >> 11) * 0x1.0p-53;
@@ -145,11 +162,29 @@ bool VirtualRig::generate(std::size_t inMaxRows, ReadBatch& out) {
     for (std::size_t k = 0; k < width; ++k) {
       const auto& ch = c.channels[k];
       const auto a = static_cast<std::size_t>(ch.axis);
-      double v = c.offset_m + c.drift_m_s * t +
-                 env * mAmplitude_m[static_cast<std::size_t>(ch.table)][a] * sine[a];
+      const double amp = env * mAmplitude_m[static_cast<std::size_t>(ch.table)][a];
       const double noise = gaussian();  // drawn even in a dropout, so dropouts leave the noise alone
-      v += c.noise_m * noise;
-      if (c.resolution_m > 0) v = std::round(v / c.resolution_m) * c.resolution_m;
+      double v = 0.0;
+      switch (ch.quantity) {
+        case Quantity::displacement:
+          v = c.offset_m + c.drift_m_s * t + amp * sine[a] + c.noise_m * noise;
+          if (c.resolution_m > 0) v = std::round(v / c.resolution_m) * c.resolution_m;
+          break;
+        case Quantity::acceleration: {
+          // The second derivative of the displacement's sine terms at the instantaneous
+          // frequency (exact in the steady part; in the ramps the envelope's and the frequency's
+          // own derivatives are left out). An accelerometer sees no offset or drift.
+          const double w = cTwoPi * mFrequency_hz[a] * frequency_factor(t);
+          v = -amp * w * w * accel_sine[a] + c.accel_noise_m_s2 * noise;
+          break;
+        }
+        case Quantity::temperature:  // a slow 0.2 degC swing over 10 min, 0.01 degC noise
+          v = c.temperature_c + 0.2 * std::sin(cTwoPi * t / 600.0) + 0.01 * noise;
+          break;
+        case Quantity::humidity:  // 0.5 % RH over 15 min, 0.1 % noise
+          v = c.humidity + 0.005 * std::sin(cTwoPi * t / 900.0) + 0.001 * noise;
+          break;
+      }
       if (mNext < mDropoutUntil[k]) v = std::numeric_limits<double>::quiet_NaN();
       block.values_m.push_back(v);
     }
@@ -185,7 +220,12 @@ LogMetadata VirtualRig::metadata() const {
     m.set("axis." + name + ".phase_rad", fmt::format("{:.10g}", steady_phase_rad(axis)));
   }
   for (const auto& ch : c.channels) {
-    m.set(ch.name() + ".amplitude_mm", fmt::format("{:.10g}", amplitude_m(ch.table, ch.axis) * 1e3));
+    const auto a = static_cast<std::size_t>(ch.axis);
+    if (ch.quantity == Quantity::displacement)
+      m.set(ch.name() + ".amplitude_mm", fmt::format("{:.10g}", amplitude_m(ch.table, ch.axis) * 1e3));
+    else if (ch.quantity == Quantity::acceleration)
+      m.set(ch.name() + ".amplitude_m_s2",
+            fmt::format("{:.10g}", amplitude_m(ch.table, ch.axis) * std::pow(cTwoPi * mFrequency_hz[a], 2)));
   }
   m.set("model", c.harmonic2 != 0.0 ? "S = A [sin(2 pi f t + phase_rad) + h2 sin(2 (2 pi f t + phase_rad) + h2_phase_rad)] "
                                       "in the steady part, t = time_s"

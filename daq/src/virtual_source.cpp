@@ -40,7 +40,8 @@ VirtualRigConfig virtual_rig_config_from_uri(const SourceUri& uri) {
                                       "a_mm", "ax_mm", "ay_mm", "az_mm", "eccentric", "cal_mm", "px_rad", "py_rad",
                                       "pz_rad", "noise_mm", "resolution_mm", "offset_mm", "drift_mm_s", "dropout_hz",
                                       "dropout_ms", "ramp_up_s", "ramp_down_s", "rate_hz", "duration_s", "seed",
-                                      "speed", "block_rows", "h2", "h2_phase_rad"};
+                                      "speed", "block_rows", "h2", "h2_phase_rad", "accel", "env", "accel_noise_m_s2",
+                                      "temperature_c", "humidity_percent"};
   VirtualRigConfig c;
   for (const auto& [key, value] : uri.query) {
     // Per-table amplitude overrides: top.ax_mm=0.4
@@ -69,13 +70,35 @@ VirtualRigConfig virtual_rig_config_from_uri(const SourceUri& uri) {
       for (auto a : model::kAxes) c.channels.push_back({*t, a});
     }
   }
+  // accel=1: an accelerometer beside each displacement sensor; env=1: each table's temperature
+  // and humidity (issue 18's channel kinds), after the displacement channels.
+  const bool accel = uri.number("accel", 0.0) != 0.0, env = uri.number("env", 0.0) != 0.0;
+  if ((accel || env) && uri.get("channels"))
+    throw InputError(uri.where(accel ? "accel" : "env"), "name the channels in channels= instead (e.g. top.z.accel)");
+  if (accel || env) {
+    if (c.channels.empty()) {
+      const auto all = all_channels();
+      c.channels.assign(all.begin(), all.end());
+    }
+    const std::vector<Channel> displacement = c.channels;
+    if (accel)
+      for (const auto& d : displacement) c.channels.push_back({d.table, d.axis, Quantity::acceleration});
+    if (env)
+      for (const auto& d : displacement)
+        if (d.axis == model::Axis::x) {
+          c.channels.push_back({d.table, model::Axis::x, Quantity::temperature});
+          c.channels.push_back({d.table, model::Axis::x, Quantity::humidity});
+        }
+  }
   if (const auto list = uri.get("channels")) {
     if (!c.channels.empty()) throw InputError(uri.where("channels"), "give table= or channels=, not both");
     std::vector<std::string_view> names;
     split_fields(*list, ',', names);
     for (auto n : names) {
       const auto ch = parse_channel(trim(n));
-      if (!ch) throw InputError(uri.where("channels"), fmt::format("unknown channel '{}' (e.g. top.x)", n));
+      if (!ch)
+        throw InputError(uri.where("channels"),
+                         fmt::format("unknown channel '{}' (e.g. top.x, top.x.accel, top.temperature, top.humidity)", n));
       if (std::find(c.channels.begin(), c.channels.end(), *ch) != c.channels.end()) {
         throw InputError(uri.where("channels"), fmt::format("channel {} given twice", n));
       }
@@ -110,6 +133,9 @@ VirtualRigConfig virtual_rig_config_from_uri(const SourceUri& uri) {
   c.harmonic2 = uri.number("h2", 0.0);
   c.harmonic2_phase_rad = uri.number("h2_phase_rad", 0.0);
   c.noise_m = uri.number("noise_mm", c.noise_m * 1e3) * 1e-3;
+  c.accel_noise_m_s2 = uri.number("accel_noise_m_s2", c.accel_noise_m_s2);
+  c.temperature_c = uri.number("temperature_c", c.temperature_c);
+  c.humidity = uri.number("humidity_percent", c.humidity * 100.0) * 1e-2;
   c.resolution_m = uri.number("resolution_mm", c.resolution_m * 1e3) * 1e-3;
   c.offset_m = uri.number("offset_mm", 0.0) * 1e-3;
   c.drift_m_s = uri.number("drift_mm_s", 0.0) * 1e-3;

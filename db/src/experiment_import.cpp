@@ -8,7 +8,8 @@
 #include <map>
 #include <optional>
 #include <ostream>
-#include <regex>
+#include <string_view>
+#include <utility>
 
 #include "csv_reader.hpp"
 #include "rigtwin/db/experiments.hpp"
@@ -67,8 +68,21 @@ struct Header {
   std::map<std::string, std::size_t> index;  ///< name -> cell index
 };
 
+/// "height_before_3_mm" -> (after = false, "3"); std::nullopt for any other name. (By hand, not
+/// std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized under the sanitizers' flags.)
+std::optional<std::pair<bool, std::string>> height_column_parts(std::string_view name) {
+  for (const bool after : {false, true}) {
+    const std::string_view prefix = after ? "height_after_" : "height_before_";
+    constexpr std::string_view cSuffix = "_mm";
+    if (name.size() <= prefix.size() + cSuffix.size() || !name.starts_with(prefix) || !name.ends_with(cSuffix)) continue;
+    const std::string_view k = name.substr(prefix.size(), name.size() - prefix.size() - cSuffix.size());
+    if (k.empty() || k.find_first_not_of("0123456789") != std::string_view::npos) continue;
+    return std::make_pair(after, std::string(k));
+  }
+  return std::nullopt;
+}
+
 Header read_header(const detail::CsvRecord& rec, const std::string& file) {
-  static const std::regex cHeight(R"(height_(before|after)_([0-9]+)_mm)");
   const std::string where = file + ":" + std::to_string(rec.line);
   std::map<std::string, bool> known;
   for (const auto& c : import_columns(1)) known[c.name] = c.required;
@@ -77,13 +91,12 @@ Header read_header(const detail::CsvRecord& rec, const std::string& file) {
   for (std::size_t i = 0; i < rec.cells.size(); ++i) {
     const std::string& name = rec.cells[i];
     SheetColumn col{name, -1, false, name + " (" + detail::column_letters(i) + ")"};
-    std::smatch m;
     if (name.empty() && i + 1 == rec.cells.size() && i > 0) break;  // a trailing delimiter
-    if (std::regex_match(name, m, cHeight)) {
-      const auto k = model::parse_integer(m[2].str());
+    if (const auto parts = height_column_parts(name)) {
+      const auto k = model::parse_integer(parts->second);
       if (!k || *k < 1 || *k > 1000)
         throw InputError(where, "column " + detail::column_letters(i) + " '" + name + "': heights are numbered from 1");
-      col.after = m[1] == "after";
+      col.after = parts->first;
       col.height_index = static_cast<int>(*k - 1);
       heights[col.after ? 1 : 0].push_back(col.height_index);
     } else if (!known.contains(name)) {

@@ -2,6 +2,8 @@
 // libhdf5-dev), every handle closed by an RAII owner so an error half-way leaks nothing.
 #include "rigtwin/db/hdf5_export.hpp"
 
+#include "rigtwin/model/channel_name.hpp"
+
 #include <hdf5.h>
 
 #include <array>
@@ -147,7 +149,10 @@ void write_sensor_run(hid_t parent, const SensorRunData& r) {
   dataset(g.get(), "ticks", r.ticks.data(), r.ticks.size(), "tick");
   dataset(g.get(), "time_s", r.times_s(), "s");
   for (std::size_t c = 0; c < r.info.channels.size(); ++c) {
-    dataset(g.get(), r.info.channels[c], r.channel_values_m(c), "m");  // NaN: a missing reading
+    // Each kind in its stored SI unit (model/channel_name.hpp): m, m/s^2, degC, 1. NaN: a missing reading.
+    const auto kind = model::parse_channel_kind(r.info.channels[c]);
+    dataset(g.get(), r.info.channels[c], r.channel_values_m(c),
+            std::string(model::stored_unit(kind ? kind->quantity : model::Quantity::displacement)));
   }
 }
 

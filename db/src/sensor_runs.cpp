@@ -1,6 +1,8 @@
 // Sensor-run storage (see sensor_runs.hpp): batched, crash-safe inserts of packed samples.
 #include "rigtwin/db/sensor_runs.hpp"
 
+#include "rigtwin/model/channel_name.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -25,14 +27,8 @@ std::string host_name() {
   return buf;
 }
 
-bool valid_channel(std::string_view c) {
-  const auto dot = c.find('.');
-  if (dot == std::string_view::npos) return false;
-  const auto table = c.substr(0, dot);
-  const auto axis = c.substr(dot + 1);
-  return (table == "top" || table == "middle" || table == "bottom") &&
-         (axis == "x" || axis == "y" || axis == "z");
-}
+/// A channel of any kind by the one naming rule (model/channel_name.hpp).
+bool valid_channel(std::string_view c) { return model::parse_channel_kind(c).has_value(); }
 
 std::string join_channels(const std::vector<std::string>& channels) {
   std::string s;
@@ -90,7 +86,8 @@ void validate(Connection& db, const SensorRunInfo& info) {
     const auto& c = info.channels[i];
     if (!valid_channel(c))
       throw InputError("channels[" + std::to_string(i) + "]",
-                       "expected <top|middle|bottom>.<x|y|z>, got '" + c + "'");
+                       "expected <top|middle|bottom>.<x|y|z>[.accel] or <table>.temperature|humidity, got '" + c +
+                           "'");
     if (std::find(info.channels.begin(), info.channels.begin() + static_cast<std::ptrdiff_t>(i), c) !=
         info.channels.begin() + static_cast<std::ptrdiff_t>(i))
       throw InputError("channels[" + std::to_string(i) + "]", "duplicate channel '" + c + "'");

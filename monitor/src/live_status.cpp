@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <numeric>
 #include <span>
 
+#include "rigtwin/daq/acceleration.hpp"
 #include "rigtwin/daq/sine_fit.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/kinematics.hpp"
@@ -41,11 +43,30 @@ double significant(double x, int digits) {
 /// u(phi_0)^2 = u(phi_c)^2 + (2 pi t_c u_f)^2 (first order, no covariance term by that choice).
 /// Fitting on absolute times instead would make the omega column ~t_c larger than the others and
 /// the normal equations ill-conditioned late in a long run.
-nlohmann::json fit_channel(const std::string& name, std::span<const double> t_s, std::span<const double> y_m) {
-  nlohmann::json c = {{"name", name}, {"ok", false}};
+/// An accelerometer's channel is fitted as it is and reported as the displacement of the same
+/// motion (daq/acceleration.hpp: A = a / (2 pi f)^2), so the table and the live twin read it
+/// like a displacement sensor. Temperature and humidity are not fitted: their window's mean.
+nlohmann::json fit_channel(const daq::Channel& channel, std::span<const double> t_s, std::span<const double> y_m) {
+  nlohmann::json c = {{"name", channel.name()}, {"ok", false}};
   std::size_t finite = 0;
   for (double v : y_m) finite += std::isfinite(v) ? 1U : 0U;
   c["samples"] = finite;
+  if (!channel.vibrates()) {
+    const daq::ChannelSummary m = daq::summarize_channel(y_m);
+    const bool rh = channel.quantity == daq::Quantity::humidity;
+    c["quantity"] = rh ? "humidity" : "temperature";
+    if (m.samples > 0) {
+      c[rh ? "mean_percent" : "mean_c"] = rounded(m.mean * (rh ? 100.0 : 1.0), 3);
+      char note[96];
+      std::snprintf(note, sizeof note, "%s %.2f %s (mean of the window)", rh ? "humidity" : "temperature",
+                    m.mean * (rh ? 100.0 : 1.0), rh ? "% RH" : "\u00b0C");
+      c["note"] = note;
+    } else {
+      c["note"] = "waiting for samples";
+    }
+    return c;
+  }
+  if (channel.quantity == daq::Quantity::acceleration) c["quantity"] = "acceleration";
   if (finite < 16) {
     c["note"] = "waiting for samples";
     return c;
@@ -54,7 +75,13 @@ nlohmann::json fit_channel(const std::string& name, std::span<const double> t_s,
   std::vector<double> rel(t_s.size());
   for (std::size_t i = 0; i < t_s.size(); ++i) rel[i] = t_s[i] - t_c;
   try {
-    const daq::SineFitResult f = daq::fit_sine_4param(rel, y_m);
+    const daq::SineFitResult fitted = daq::fit_sine_4param(rel, y_m);
+    const bool accel = channel.quantity == daq::Quantity::acceleration;
+    const daq::SineFitResult f = accel ? daq::displacement_from_acceleration(fitted) : fitted;
+    if (accel) {
+      c["acceleration_amplitude_m_s2"] = significant(fitted.amplitude_m, 6);
+      c["acceleration_amplitude_u_m_s2"] = significant(fitted.amplitude_u_m, 3);
+    }
     const double phase_0 = daq::wrap_phase(f.phase_rad - 2.0 * kPi * f.frequency_hz * t_c);
     const double phase_u = std::hypot(f.phase_u_rad, 2.0 * kPi * t_c * f.frequency_u_hz);
     // Eq. 17, Gamma = A (2 pi f)^2 / g: relative u from A and (twice) from f, independent to first order.
@@ -243,9 +270,11 @@ nlohmann::json LiveStatus::compute() {
   for (std::size_t c = 0; c < w; ++c) {
     for (std::size_t i = 0; i < n; ++i) column[i] = s.values[i * w + c];
     const std::string name = s.channels[c].name();
-    channels.push_back(fit_channel(name, std::span<const double>(s.t_s).subspan(fit_first),
+    channels.push_back(fit_channel(s.channels[c], std::span<const double>(s.t_s).subspan(fit_first),
                                    std::span<const double>(column).subspan(fit_first)));
-    traces.push_back(decimate(name, s.t_s, column, t_end, mOptions.trace_window_s, mOptions.trace_buckets));
+    // The page draws displacement (mm) per table; the other kinds are in the table only.
+    if (s.channels[c].quantity == daq::Quantity::displacement)
+      traces.push_back(decimate(name, s.t_s, column, t_end, mOptions.trace_window_s, mOptions.trace_buckets));
   }
   if (s.twin_function) {
     try {

@@ -3,6 +3,7 @@
 // uses), so an array here lines up with `rigtwin daq analyze --run` and the twin.
 #include <string>
 
+#include "rigtwin/model/channel_name.hpp"
 #include "convert.hpp"
 #include "database.hpp"
 #include "rigtwin/db/sensor_runs.hpp"
@@ -53,8 +54,13 @@ py::dict Database::sensor_run(std::int64_t id) {
   d["quarantined_count"] = run.quarantined;
   d["ticks"] = to_numpy(run.ticks);
   d["time_s"] = to_numpy(run.times_s());
-  for (std::size_t k = 0; k < run.info.channels.size(); ++k)
-    d[py::str(run.info.channels[k] + "_m")] = to_numpy(run.channel_values_m(k));
+  // One array per channel named with its stored unit (model/channel_name.hpp): "top.x_m",
+  // "top.x.accel_m_s2", "top.temperature_c", "top.humidity_fraction".
+  for (std::size_t k = 0; k < run.info.channels.size(); ++k) {
+    const auto kind = model::parse_channel_kind(run.info.channels[k]);
+    const std::string suffix(model::stored_unit_suffix(kind ? kind->quantity : model::Quantity::displacement));
+    d[py::str(run.info.channels[k] + "_" + suffix)] = to_numpy(run.channel_values_m(k));
+  }
   py::list events;
   for (const db::SensorRunEvent& e : db::load_sensor_run_events(c, id)) {
     py::dict ev;

@@ -196,4 +196,51 @@ TEST(CliDaqAnalyze, SensorRunFromTheDatabase) {
   EXPECT_NE(missing.err.find("99"), std::string::npos);
 }
 
+
+TEST(CliDaqAnalyze, AnAccelerometerGivesTheDisplacementOfTheSameMotionAndTheAirIsSummarised) {
+  // Issue 18: an accelerometer beside each displacement sensor of the same (virtual) table; its
+  // fit, divided by (2 pi f)^2 (daq/acceleration.hpp), must agree with the displacement sensor's
+  // within their combined u, and both with the rig's truth.
+  TempDir dir;
+  const auto db_file = (dir.path / "rig.db").string();
+  const auto rec = run_cli({"daq", "record", "--source",
+                            "virtual:?table=top&accel=1&env=1&f=25&a_mm=0.3&az_mm=0.2&pz_rad=0.7&rate_hz=4000&"
+                            "duration_s=2&noise_mm=0.002&accel_noise_m_s2=0.05&seed=5",
+                            "--db", db_file, "--json"});
+  ASSERT_EQ(rec.exit_code, 0) << rec.err;
+  const auto run = std::to_string(nlohmann::json::parse(rec.out)["run_id"].get<int>());
+  const auto r = run_cli({"daq", "analyze", "--db", db_file, "--run", run, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const std::string axis : {"x", "z"}) {
+    const auto& d = channel(j, "top." + axis);
+    const auto& a = channel(j, "top." + axis + ".accel");
+    EXPECT_EQ(a.at("quantity"), "acceleration");
+    EXPECT_EQ(a.at("from_acceleration"), true);
+    const double truth = axis == "x" ? 0.3 : 0.2;
+    const double ua = a.at("amplitude_u_mm").get<double>(), ud = d.at("amplitude_u_mm").get<double>();
+    EXPECT_GT(ua, 0.0);
+    EXPECT_NEAR(a.at("amplitude_mm").get<double>(), d.at("amplitude_mm").get<double>(), 4.0 * std::hypot(ua, ud))
+        << axis;
+    EXPECT_NEAR(a.at("amplitude_mm").get<double>(), truth, 4.0 * ua) << axis;
+    EXPECT_NEAR(a.at("frequency_hz").get<double>(), d.at("frequency_hz").get<double>(),
+                4.0 * std::hypot(a.at("frequency_u_hz").get<double>(), d.at("frequency_u_hz").get<double>()));
+    const double dphi = std::remainder(a.at("phase_rad").get<double>() - d.at("phase_rad").get<double>(), 2 * M_PI);
+    EXPECT_NEAR(dphi, 0.0, 4.0 * std::hypot(a.at("phase_u_rad").get<double>(), d.at("phase_u_rad").get<double>()))
+        << axis;
+    // The accelerometer's own amplitude is A (2 pi f)^2.
+    const double w = 2 * M_PI * a.at("frequency_hz").get<double>();
+    EXPECT_NEAR(a.at("acceleration").at("amplitude_m_s2").get<double>(), truth * 1e-3 * w * w, 0.01 * truth * 1e-3 * w * w);
+  }
+  const auto& t = channel(j, "top.temperature");
+  EXPECT_EQ(t.at("quantity"), "temperature");
+  EXPECT_NEAR(t.at("mean_c").get<double>(), 22.0, 0.05);
+  EXPECT_NEAR(channel(j, "top.humidity").at("mean_percent").get<double>(), 45.0, 0.5);
+  // The text table says where the amplitude came from.
+  const auto text = run_cli({"daq", "analyze", "--db", db_file, "--run", run});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("from acceleration"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("% RH"), std::string::npos) << text.out;
+}
+
 }  // namespace

@@ -200,5 +200,42 @@ TEST(CliDaqExport, BadFlagsExitTwoAndLeaveNoFile) {
   }
 }
 
+TEST(CliDaqExport, ChannelsOfEveryKindComeBackBitForBitInTheirOwnUnits) {
+  // Issue 18's channel kinds: accelerometers beside the displacement sensors, each table's
+  // temperature and humidity; each column in its log unit, each value back to the same bits.
+  TempDir dir;
+  const auto dbfile = dir.path / "rig.db";
+  const auto run = record(dbfile, "virtual:?table=top&accel=1&env=1&rate_hz=2000&duration_s=0.5&resolution_mm=0&"
+                                  "dropout_hz=20&seed=23");
+  ASSERT_GT(run, 0);
+  const auto out = export_and_replay(dir, dbfile, run);
+  const std::string text = read_text(out);
+  EXPECT_NE(text.find("\ntime_s,top.x_mm,top.y_mm,top.z_mm,top.x.accel_m_s2,top.y.accel_m_s2,top.z.accel_m_s2,"
+                      "top.temperature_c,top.humidity_percent\n"),
+            std::string::npos)
+      << text.substr(0, 600);
+  db::Connection conn(dbfile.string(), db::OpenMode::read_only);
+  const auto data = db::load_sensor_run(conn, run);
+  ASSERT_EQ(data.info.channels.size(), 8u);
+  EXPECT_EQ(data.info.channels[3], "top.x.accel");
+  EXPECT_EQ(data.info.channels[7], "top.humidity");
+  // Stored in SI: humidity as a fraction, temperature in degC, acceleration in m/s^2.
+  double hum = 0, temp = 0, acc_max = 0;
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < data.ticks.size(); ++r) {
+    const double* row = &data.values_m[r * 8];
+    if (std::isnan(row[6]) || std::isnan(row[7]) || std::isnan(row[3])) continue;
+    temp += row[6];
+    hum += row[7];
+    acc_max = std::max(acc_max, std::abs(row[3]));
+    ++n;
+  }
+  ASSERT_GT(n, 500u);
+  EXPECT_NEAR(temp / static_cast<double>(n), 22.0, 0.05);
+  EXPECT_NEAR(hum / static_cast<double>(n), 0.45, 0.005);
+  // 30 Hz at the inverter is 28.8 Hz at the table (Eq. 2, 2880 r/min at 50 Hz): A w^2 = 16.37 m/s^2 (+ noise).
+  EXPECT_NEAR(acc_max, 0.5e-3 * std::pow(2 * 3.14159265358979 * 28.8, 2), 0.3);
+}
+
 }  // namespace
 }  // namespace rigtwin::test

@@ -213,6 +213,19 @@ TEST(CliRig, DaqRecordWithRigAppliesTheSensorRecordsAndARecalibrationLeavesOldRu
   EXPECT_EQ(stored_records(plain).size(), 1U);  // the log's own record, carried along
 }
 
+
+TEST(CliRig, SensorRecordsOfTheOtherKindsTakeTheirChannelsUnitAndStoreTheOffsetInSi) {
+  RigLab t;
+  t.ok({"rig", "add", "--name", "lab"});
+  const auto acc = t.json({"sensor", "add", "--rig", "lab", "--channel", "top.z.accel", "--model", "PCB 352C33",
+                           "--serial", "A1", "--gain", "1.02", "--offset", "-0.05", "--unit", "m/s^2",
+                           "--calibrated-on", "2025-03-01"});
+  EXPECT_DOUBLE_EQ(acc["offset_m"].get<double>(), -0.05);  // m/s^2 is the stored unit
+  const auto rh = t.json({"sensor", "add", "--rig", "lab", "--channel", "top.humidity", "--model", "SHT45", "--serial",
+                          "H1", "--gain", "1", "--offset", "1.5", "--unit", "%", "--calibrated-on", "2025-03-01"});
+  EXPECT_NEAR(rh["offset_m"].get<double>(), 0.015, 1e-15);  // +1.5 % RH as a fraction
+}
+
 struct RigBad {
   const char* name;
   const char* flag;  // named in the one-line error
@@ -273,6 +286,10 @@ INSTANTIATE_TEST_SUITE_P(
         RigBad{"SensorWithoutUnit", "--unit", sensor_with("--unit", "")},
         RigBad{"SensorWrongUnit", "--unit", sensor_with("--unit", "V")},
         RigBad{"SensorUnknownChannel", "--channel", sensor_with("--channel", "roof.q")},
+        RigBad{"AccelerometerInMillimetres", "--unit", sensor_with("--channel", "top.x.accel")},
+        RigBad{"OffsetMmOnAHumidityChannel", "--offset-mm",
+               {"sensor", "add", "--rig", "lab", "--channel", "top.humidity", "--model", "M", "--serial", "S", "--gain",
+                "1", "--offset-mm", "0", "--unit", "percent", "--calibrated-on", "2025-01-01"}},
         RigBad{"SensorUnknownRig", "--rig", sensor_with("--rig", "other")},
         RigBad{"SensorTextGain", "--gain", sensor_with("--gain", "x2")},
         RigBad{"SensorZeroGain", "--gain", sensor_with("--gain", "0")},

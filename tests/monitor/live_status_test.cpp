@@ -250,5 +250,35 @@ TEST(MonitorPage, HasChartJsBuiltInAndNeedsNoNetwork) {
   EXPECT_GT(page.size(), chart_js_source().size());
 }
 
+TEST(LiveStatus, AnAccelerometerReadsAsTheDisplacementAndTheAirAsItsMeanWithoutATrace) {
+  // Issue 18's kinds: top.z's accelerometer (a = -A w^2 sin) beside the displacement sensor, and
+  // the table's temperature and humidity, which are not fitted and not drawn.
+  const double A = 0.3e-3, f = 24.0, w = 2 * kPi * f;
+  const std::vector<daq::Channel> ch = {{model::Table::top, model::Axis::z},
+                                        {model::Table::top, model::Axis::z, daq::Quantity::acceleration},
+                                        {model::Table::top, model::Axis::x, daq::Quantity::temperature},
+                                        {model::Table::top, model::Axis::x, daq::Quantity::humidity}};
+  const std::vector<Wave> waves = {{A, f, 0.4, 0.0}, {A * w * w, f, 0.4 + kPi, 0.02}, {0.0, 0.0, 0.0, 21.5}, {0.0, 0.0, 0.0, 0.47}};
+  LiveStatus s;
+  s.start_run(3, ch, 1e-6);
+  s.add_samples(make_block(ch, waves, 0.0, 2.5, 2000.0, 2e-6, 5));
+  const nlohmann::json j = s.compute();
+  ASSERT_EQ(j["channels"].size(), 4U);
+  const auto& d = j["channels"][0];
+  const auto& a = j["channels"][1];
+  ASSERT_TRUE(d["ok"].get<bool>() && a["ok"].get<bool>()) << a.dump();
+  EXPECT_EQ(a["quantity"], "acceleration");
+  EXPECT_NEAR(a["amplitude_mm"].get<double>(), A * 1e3, 4 * a["amplitude_u_mm"].get<double>() + 1e-9);
+  EXPECT_NEAR(a["amplitude_mm"].get<double>(), d["amplitude_mm"].get<double>(), 1e-3 * A * 1e3);
+  EXPECT_LT(std::abs(phase_difference(a["phase_rad"], d["phase_rad"])), 1e-3);
+  EXPECT_NEAR(a["acceleration_amplitude_m_s2"].get<double>(), A * w * w, 1e-3 * A * w * w);
+  EXPECT_FALSE(j["channels"][2]["ok"].get<bool>());
+  EXPECT_NEAR(j["channels"][2]["mean_c"].get<double>(), 21.5, 1e-3);
+  EXPECT_NEAR(j["channels"][3]["mean_percent"].get<double>(), 47.0, 1e-3);
+  EXPECT_NE(j["channels"][3]["note"].get<std::string>().find("humidity 47.00 % RH"), std::string::npos);
+  // Only the displacement channel is drawn (the page's charts are displacement in mm).
+  ASSERT_EQ(j["trace"]["channels"].size(), 1U);
+}
+
 }  // namespace
 }  // namespace rigtwin::monitor

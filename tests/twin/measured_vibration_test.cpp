@@ -4,6 +4,7 @@
 // phi and Gaussian noise, t = tick x resolution.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -204,6 +205,33 @@ TEST_F(MeasuredVibrationTest, NothingVibratingIsRefused) {
                              {{"middle.x", 0.0, 0.0, 0.0, cNoise_m}, {"middle.z", 0.0, 0.0, 0.0, cNoise_m},
                               {"top.z", 0.5e-3, 20.0, 0.0, cNoise_m}});  // only the other table shakes
   expect_refused(middle_id, "no channel of the 'middle' table vibrates");
+}
+
+TEST_F(MeasuredVibrationTest, AnAccelerometerDrivesAnAxisNoDisplacementSensorMeasured) {
+  // Issue 18: the top table's z measured only by an accelerometer (a = -A w^2 sin(w t + phi)),
+  // its x by both: x comes from the displacement sensor, z from the accelerometer, as the
+  // displacement of the same motion (daq/acceleration.hpp) with the trace in metres.
+  const double A = 0.3e-3, f = 20.0, phi = 0.8, w = 2 * 3.14159265358979323846 * f;
+  const SineChannel x{"top.x", 0.2e-3, f, -0.5, cNoise_m}, x_acc{"top.x.accel", 0.2e-3 * w * w, f, -0.5 + 3.14159265358979323846, 0.05};
+  const SineChannel z_acc{"top.z.accel", A * w * w, f, phi - 3.14159265358979323846, 0.05};
+  (void)test::write_sine_run(*conn, 1, {x, x_acc, z_acc});
+  const MeasuredVibration mv = measured_vibration(*conn, experiment(1));
+  ASSERT_EQ(mv.axes.size(), 2u);
+  const MeasuredAxis* ax = find_axis(mv, 'x');
+  const MeasuredAxis* az = find_axis(mv, 'z');
+  ASSERT_TRUE(ax && az);
+  EXPECT_EQ(ax->channel, "top.x");  // the displacement sensor wins where there is one
+  EXPECT_EQ(az->channel, "top.z.accel");
+  ASSERT_TRUE(az->moves);
+  const daq::SineFitResult& fz = az->estimate.fit;
+  EXPECT_NEAR(fz.amplitude_m, A, cK * fz.amplitude_u_m);
+  EXPECT_NEAR(fz.frequency_hz, f, cK * fz.frequency_u_hz);
+  EXPECT_NEAR(daq::wrap_phase(fz.phase_rad - phi), 0.0, cK * fz.phase_u_rad);
+  // The trace is displacement: its peak near A, not A w^2.
+  double peak = 0;
+  for (double v : az->y_m) peak = std::max(peak, std::abs(v));
+  EXPECT_NEAR(peak, A, 0.05 * A);
+  EXPECT_EQ(mv.twin_axes().size(), 2u);
 }
 
 }  // namespace

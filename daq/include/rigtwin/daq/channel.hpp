@@ -1,37 +1,61 @@
 #pragma once
-// A displacement channel: one axis of one table, as in the seed paper's Section 2.3 (sensors on
-// each of the three tables, in x, y and z). Named "top.x"; its CSV column is "top.x_mm".
+// A sensor channel: one axis of one table for displacement (seed paper Section 2.3: sensors on
+// each of the three tables, in x, y and z) and acceleration, or one table for air temperature and
+// relative humidity (issue 18; the naming rule is model/channel_name.hpp). Named "top.x",
+// "top.x.accel", "top.temperature", "top.humidity"; the log column adds the log unit
+// ("top.x_mm", "top.x.accel_m_s2", "top.temperature_c", "top.humidity_percent"), and values are
+// stored in the SI unit (m, m/s^2, degC, fraction: model::stored_unit).
 #include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 
+#include "rigtwin/model/channel_name.hpp"
 #include "rigtwin/model/kinematics.hpp"
 
 namespace rigtwin::daq {
 
+using Quantity = model::Quantity;
+
 struct Channel {
   model::Table table = model::Table::top;
-  model::Axis axis = model::Axis::x;
+  model::Axis axis = model::Axis::x;  ///< x for temperature and humidity
+  Quantity quantity = Quantity::displacement;
 
-  /// 0..8, table-major (top.x, top.y, top.z, middle.x, ...): a stable index for arrays.
+  /// A stable index for arrays, kind-major: displacement 0..8 (table-major: top.x, top.y, top.z,
+  /// middle.x, ...), acceleration 9..17, temperature 18..20, humidity 21..23.
   [[nodiscard]] constexpr int index() const noexcept {
-    return static_cast<int>(table) * 3 + static_cast<int>(axis);
+    const int t = static_cast<int>(table), a = static_cast<int>(axis);
+    switch (quantity) {
+      case Quantity::displacement: return t * 3 + a;
+      case Quantity::acceleration: return 9 + t * 3 + a;
+      case Quantity::temperature: return 18 + t;
+      case Quantity::humidity: return 21 + t;
+    }
+    return 0;
   }
-  [[nodiscard]] std::string name() const;        ///< "top.x"
-  [[nodiscard]] std::string csv_column() const;  ///< "top.x_mm"
+  [[nodiscard]] std::string name() const;        ///< "top.x", "top.x.accel", "top.temperature"
+  [[nodiscard]] std::string csv_column() const;  ///< "top.x_mm", "top.x.accel_m_s2", "top.temperature_c"
+  /// Stored value = logged value x 10^log_unit_exponent() (mm -> m: -3; percent -> 1: -2).
+  [[nodiscard]] int log_unit_exponent() const noexcept { return model::log_unit_exponent(quantity); }
+  /// Displacement or acceleration: a channel whose sine fit is a vibration.
+  [[nodiscard]] bool vibrates() const noexcept { return model::has_axis(quantity); }
   friend constexpr bool operator==(const Channel&, const Channel&) = default;
 };
 
+/// The nine displacement channels (what `table=all` of the virtual rig records).
 inline constexpr int kChannelCount = 9;
+/// Every channel of every kind: the range of Channel::index().
+inline constexpr int kChannelIndexCount = 24;
 
-/// All nine channels in index order.
+/// The nine displacement channels in index order.
 [[nodiscard]] std::array<Channel, kChannelCount> all_channels() noexcept;
-[[nodiscard]] Channel channel_from_index(int index) noexcept;  ///< index in [0, 9)
+[[nodiscard]] Channel channel_from_index(int index) noexcept;  ///< index in [0, 24)
 
-/// "top.x" -> Channel; std::nullopt for anything else.
+/// Any kind's name ("top.x", "top.x.accel", "top.humidity") -> Channel; std::nullopt otherwise.
 [[nodiscard]] std::optional<Channel> parse_channel(std::string_view name) noexcept;
-/// "top.x_mm" -> Channel; std::nullopt for anything else (also for a missing "_mm").
+/// A log column ("top.x_mm", "top.x.accel_m_s2", "top.temperature_c", "top.humidity_percent")
+/// -> Channel; std::nullopt for anything else (also for a name without its unit).
 [[nodiscard]] std::optional<Channel> parse_csv_column(std::string_view column) noexcept;
 
 }  // namespace rigtwin::daq

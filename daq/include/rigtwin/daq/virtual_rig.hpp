@@ -9,6 +9,10 @@
 // Phi(t) = 2 pi integral f(t) dt. During the start-up and run-down ramps the inverter frequency
 // ramps linearly and the envelope e = (f(t)/f)^2 follows the exciter force m e omega^2 (a table
 // below its suspension resonance moves as F/k); in the steady part e = 1.
+// Channels of the other kinds (issue 18): an accelerometer on a table and axis reads the second
+// derivative of the sine terms at the instantaneous frequency, -e A w(t)^2 [sin + 4 h2 sin(2 ...)]
+// + its own noise (no offset, drift or quantisation: accelerometers are AC-coupled); a table's
+// temperature and humidity vary slowly about temperature_c and humidity.
 // Deterministic for a seed (mt19937_64 and our own Box-Muller, not the library's distributions,
 // whose output differs between standard libraries). Dropouts blank one channel (NaN) for a while.
 #include <array>
@@ -27,7 +31,7 @@
 namespace rigtwin::daq {
 
 struct VirtualRigConfig {
-  std::vector<Channel> channels;                    ///< default: all nine
+  std::vector<Channel> channels;                    ///< default: the nine displacement channels
   model::MotorModel motor{};                        ///< Eq. 2, shared by the three axis motors
   std::array<double, 3> inverter_frequency_hz{30.0, 30.0, 30.0};  ///< per axis x, y, z
   /// amplitude_m[table][axis] (m), used unless `eccentric` is set
@@ -38,6 +42,9 @@ struct VirtualRigConfig {
   double harmonic2 = 0.0;          ///< h2: 2nd harmonic amplitude relative to A (all axes)
   double harmonic2_phase_rad = 0.0;  ///< phi2: its phase relative to twice the fundamental's
   double noise_m = 1e-6;           ///< Gaussian sensor noise, standard deviation (m)
+  double accel_noise_m_s2 = 0.02;  ///< an accelerometer's noise, standard deviation (m/s^2)
+  double temperature_c = 22.0;     ///< air temperature about which a temperature channel varies
+  double humidity = 0.45;          ///< relative humidity (fraction) about which a humidity channel varies
   double resolution_m = 1e-7;      ///< quantisation step (m); 0 = none
   double offset_m = 0.0;           ///< sensor zero offset (m)
   double drift_m_s = 0.0;          ///< linear drift (m/s)
@@ -77,6 +84,7 @@ class VirtualRig {
  private:
   [[nodiscard]] double phase_integral_rad(int inAxis, double inT_s) const noexcept;  // Phi(t)
   [[nodiscard]] double envelope(double inT_s) const noexcept;
+  [[nodiscard]] double frequency_factor(double inT_s) const noexcept;  ///< f(t) / f, 0..1 in the ramps
   [[nodiscard]] double gaussian() noexcept;
 
   VirtualRigConfig mConfig;

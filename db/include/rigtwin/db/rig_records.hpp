@@ -76,7 +76,7 @@ struct SensorRecord {
   std::string channel;        ///< "top.x" (daq::parse_channel)
   std::string model, serial;
   double gain = 1.0;          ///< dimensionless
-  double offset_m = 0.0;      ///< added after the gain (m)
+  double offset_m = 0.0;      ///< added after the gain, in the channel's stored SI unit (m for displacement; the name is the first kind's)
   std::string unit;           ///< the channel's unit as the lab states it ("mm")
   std::string calibrated_on;  ///< YYYY-MM-DD
   std::string note;

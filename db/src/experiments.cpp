@@ -11,17 +11,11 @@
 namespace rigtwin::db {
 
 using detail::fmt_num;
+using detail::known_names;
 
 namespace {
 
 constexpr std::array<const char*, 3> cAxes = {"x", "y", "z"};
-
-std::string known_names(Connection& db, const char* table) {
-  Statement st = db.prepare(std::string("SELECT name FROM ") + table + " ORDER BY id LIMIT 10");
-  std::string names;
-  while (st.step()) names += (names.empty() ? "" : ", ") + st.column_text(0);
-  return names.empty() ? "none yet" : names;
-}
 
 /// Eq. 8 for one phase; the model's field names ("heights[3]") are re-rooted on ours.
 model::DensityResult phase_density(const ExperimentInput& in, const Powder& powder, const Container& container,

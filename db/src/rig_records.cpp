@@ -20,12 +20,7 @@ void require_axis(char axis, const std::string& field) {
     throw InputError(field, std::string("expected axis x, y or z, got '") + axis + "'");
 }
 
-std::string rig_names(Connection& db) {
-  Statement st = db.prepare("SELECT name FROM rigs ORDER BY id LIMIT 10");
-  std::string names;
-  while (st.step()) names += (names.empty() ? "" : ", ") + st.column_text(0);
-  return names.empty() ? "none yet; see `rigtwin rig add`" : names;
-}
+std::string rig_names(Connection& db) { return detail::known_names(db, "rigs", "none yet; see `rigtwin rig add`"); }
 
 std::vector<EccentricAxisPoint> read_points(Connection& db, std::int64_t calibration_id) {
   Statement st = db.prepare(

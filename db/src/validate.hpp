@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "rigtwin/db/sqlite.hpp"
 #include "rigtwin/model/error.hpp"
 #include "rigtwin/model/number_text.hpp"
 
@@ -49,6 +50,15 @@ inline std::optional<std::int64_t> as_id(std::string_view text) {
   const std::optional<std::int64_t> v = model::parse_integer(text);
   if (!v || *v <= 0) return std::nullopt;
   return v;
+}
+
+/// The first ten names of `table` (rigs, powders, containers) for an error's "known: ..." list;
+/// `none` when the table is empty. `table` is one of the code's own names, never user input.
+inline std::string known_names(Connection& db, const char* table, const char* none = "none yet") {
+  Statement st = db.prepare(std::string("SELECT name FROM ") + table + " ORDER BY id LIMIT 10");
+  std::string names;
+  while (st.step()) names += (names.empty() ? "" : ", ") + st.column_text(0);
+  return names.empty() ? none : names;
 }
 
 }  // namespace rigtwin::db::detail

@@ -69,52 +69,44 @@ MeasuredVibration measured_vibration(db::Connection& conn, const db::Experiment&
   const std::size_t nc = run.info.channels.size();
   if (run.ticks.empty()) throw TwinError(Subject::experiment, fmt::format("sensor run {} holds no samples", *run_id));
   mv.t_s = run.times_s();
-  std::string have;
-  for (std::size_t c = 0; c < nc; ++c) {
-    have += (c ? "," : "") + run.info.channels[c];
-    const auto ch = model::parse_channel_name(run.info.channels[c]);
-    if (!ch || ch->first != e.table) continue;
-    MeasuredAxis a;
-    a.channel = run.info.channels[c];
-    a.axis = model::to_string(ch->second).front();
-    a.y_m = run.channel_values_m(c);
-    try {
-      a.estimate = daq::estimate_vibration(mv.t_s, a.y_m);
-      const auto& f = a.estimate.fit;
-      a.moves = f.converged && f.frequency_hz > 0.0 && f.amplitude_m > 1e-6 &&
-                f.amplitude_m > detection_threshold(f.samples_used) * f.amplitude_u_m;
-    } catch (const InputError& err) {
-      spdlog::warn("sensor run {} channel {}: {}", *run_id, a.channel, err.what());
-      continue;
-    }
-    mv.axes.push_back(std::move(a));
-  }
-  // An accelerometer of the carrying table drives an axis no displacement sensor measured (issue
-  // 18): its fit as the displacement of the same motion (daq/acceleration.hpp), and its samples,
-  // bias removed and scaled by -1 / (2 pi f)^2, as that axis's trace.
-  for (std::size_t c = 0; c < nc; ++c) {
-    const auto k = model::parse_channel_kind(run.info.channels[c]);
-    if (!k || k->quantity != model::Quantity::acceleration || k->table != e.table) continue;
-    const char axis = model::to_string(k->axis).front();
-    if (std::any_of(mv.axes.begin(), mv.axes.end(), [&](const MeasuredAxis& m) { return m.axis == axis; })) continue;
+  // One channel of the carrying table fitted as an axis's motion. An accelerometer's fit is
+  // turned into the displacement of the same motion (daq/acceleration.hpp) and its samples, bias
+  // removed and scaled by -1 / (2 pi f)^2, into that axis's trace.
+  const auto add_axis = [&](std::size_t c, char axis, bool accelerometer) {
     MeasuredAxis a;
     a.channel = run.info.channels[c];
     a.axis = axis;
     a.y_m = run.channel_values_m(c);
     try {
       a.estimate = daq::estimate_vibration(mv.t_s, a.y_m);
-      const daq::SineFitResult acc = a.estimate.fit;
-      a.estimate.fit = daq::displacement_from_acceleration(acc);
-      const double w = 2.0 * model::kPi * acc.frequency_hz;
-      for (double& v : a.y_m) v = w > 0.0 ? -(v - acc.offset_m) / (w * w) : v;
+      if (accelerometer) {
+        const daq::SineFitResult acc = a.estimate.fit;
+        a.estimate.fit = daq::displacement_from_acceleration(acc);
+        const double w = 2.0 * model::kPi * acc.frequency_hz;
+        for (double& v : a.y_m) v = w > 0.0 ? -(v - acc.offset_m) / (w * w) : v;
+      }
       const auto& f = a.estimate.fit;
       a.moves = f.converged && f.frequency_hz > 0.0 && f.amplitude_m > 1e-6 &&
                 f.amplitude_m > detection_threshold(f.samples_used) * f.amplitude_u_m;
     } catch (const InputError& err) {
       spdlog::warn("sensor run {} channel {}: {}", *run_id, a.channel, err.what());
-      continue;
+      return;
     }
     mv.axes.push_back(std::move(a));
+  };
+  std::string have;
+  for (std::size_t c = 0; c < nc; ++c) {
+    have += (c ? "," : "") + run.info.channels[c];
+    const auto ch = model::parse_channel_name(run.info.channels[c]);
+    if (ch && ch->first == e.table) add_axis(c, model::to_string(ch->second).front(), false);
+  }
+  // An accelerometer of the carrying table drives an axis no displacement sensor measured (issue 18).
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto k = model::parse_channel_kind(run.info.channels[c]);
+    if (!k || k->quantity != model::Quantity::acceleration || k->table != e.table) continue;
+    const char axis = model::to_string(k->axis).front();
+    if (std::none_of(mv.axes.begin(), mv.axes.end(), [&](const MeasuredAxis& m) { return m.axis == axis; }))
+      add_axis(c, axis, true);
   }
   if (mv.axes.empty()) {
     throw TwinError(Subject::experiment, fmt::format("sensor run {} of experiment {} has channels {} but none of the "
